@@ -1,0 +1,48 @@
+# Two commands on a fresh machine: `make book` and `make test`.
+# Both create .venv from environment.txt when it is missing, and recreate it
+# when environment.txt changed.
+
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV := .venv
+BIN := $(VENV)/bin
+ENV_STAMP := $(VENV)/.environment-installed
+PKG_STAMP := $(VENV)/.bva_lib-installed
+LINTED := bva_lib tests scripts notebooks
+
+.PHONY: book test lint format venv clean help
+
+help:
+	@echo "make book   execute every notebook and build the HTML book in _build/html"
+	@echo "make test   run the whole test suite (style, library, notebooks, book build)"
+	@echo "make format reformat the code with ruff"
+	@echo "make clean  remove generated files (the venv stays)"
+
+$(ENV_STAMP): environment.txt
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' || \
+		{ echo "make: need Python 3.11 (found $$($(PYTHON) --version)); set PYTHON=..."; exit 1; }
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
+	touch $@
+
+$(PKG_STAMP): $(ENV_STAMP) pyproject.toml
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
+		--no-build-isolation -e .
+	touch $@
+
+venv: $(PKG_STAMP)
+
+book: $(PKG_STAMP)
+	$(BIN)/python scripts/build_book.py
+
+test: $(PKG_STAMP)
+	$(BIN)/ruff check $(LINTED)
+	$(BIN)/ruff format --check $(LINTED)
+	$(BIN)/python -m pytest
+
+format: $(PKG_STAMP)
+	$(BIN)/ruff format $(LINTED)
+	$(BIN)/ruff check --fix $(LINTED)
+
+clean:
+	rm -rf _build book/executed .pytest_cache

@@ -1,0 +1,34 @@
+"""Helper library of the ball vibration absorber book.
+
+The physics of the paper "Mathematical Model of the Damping Process in a One
+System with a Ball Vibration Absorber": the parameter set, the nonlinear
+equations of motion, the linear amplitude-frequency characteristic, the
+equal-peaks tuning, and one plotting style for the whole book.
+"""
+
+from .linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linear_response
+from .model import accelerations, rhs
+from .params import PAPER, G, Params
+from .tuning import (
+    equal_height_n_eta,
+    equal_height_rbar,
+    fixed_point_frequencies,
+    fixed_point_heights,
+)
+
+__all__ = [
+    "G",
+    "PAPER",
+    "Params",
+    "LinearPeak",
+    "afc_terms",
+    "linear_amplitude",
+    "linear_peaks",
+    "linear_response",
+    "accelerations",
+    "rhs",
+    "fixed_point_frequencies",
+    "fixed_point_heights",
+    "equal_height_rbar",
+    "equal_height_n_eta",
+]

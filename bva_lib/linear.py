@@ -1,0 +1,207 @@
+"""The linearised system: amplitude-frequency characteristic (AFC) and its peaks.
+
+Linearising (4.13)-(4.14) about x = eta = 0 (cos eta = 1, sin eta = eta, no
+squared rates) and forcing with ``f0 sin(omega t)`` gives, in complex
+amplitudes ``X``, ``E`` (``x = Im(X e^{i omega t})``)::
+
+    (omega0^2 - (1 + nu) omega^2 + 2 i n_x omega) X + nu rbar omega^2 E = f0
+    omega^2 X + (g - 1.4 rbar omega^2 + 2 i n_eta rbar omega) E = 0
+
+:func:`linear_amplitude` evaluates the paper's closed form (5.1);
+:func:`linear_response` solves the 2x2 system above directly.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.polynomial import Polynomial
+
+__all__ = [
+    "afc_terms",
+    "linear_amplitude",
+    "linear_response",
+    "linear_peaks",
+    "LinearPeak",
+]
+
+
+def _check_omega(omega):
+    omega = np.asarray(omega, dtype=float)
+    if not np.all(np.isfinite(omega)) or np.any(omega < 0):
+        raise ValueError("omega must be finite and >= 0 rad/s")
+    return omega
+
+
+def afc_terms(params, omega):
+    """The auxiliary functions F1..F10 and Omega of the closed form (5.1).
+
+    Parameters
+    ----------
+    params : Params
+    omega : float or ndarray
+        Forcing frequency, rad/s.
+
+    Returns
+    -------
+    dict of ndarray
+        Keys ``"F1"`` ... ``"F10"`` and ``"Omega"``, exactly as printed in section V.
+    """
+    w = _check_omega(omega)
+    p = params
+    f = {}
+    f["F1"] = 2 * p.n_x * w
+    f["F2"] = p.g - 1.4 * p.rbar * w**2
+    f["F3"] = 2 * p.n_eta * p.rbar * w
+    f["Omega"] = p.omega0**2 - (1 + p.nu) * w**2
+    f["F4"] = f["F1"] * f["F3"] - f["F2"] * f["Omega"]
+    f["F5"] = p.nu * p.rbar * w**4
+    f["F6"] = f["Omega"] ** 2 + f["F1"] ** 2
+    f["F7"] = f["F2"] ** 2 + f["F3"] ** 2
+    f["F8"] = f["F6"] * f["F7"]
+    f["F9"] = 2 * f["F4"] * f["F5"]
+    f["F10"] = f["F5"] ** 2
+    return f
+
+
+def _scalar_or_array(value, omega):
+    return float(value) if np.ndim(omega) == 0 else value
+
+
+def linear_amplitude(params, omega):
+    """Carrier amplitude of the linearised system by the paper's closed form (5.1).
+
+    Parameters
+    ----------
+    params : Params
+    omega : float or array_like
+        Forcing frequency, rad/s (>= 0).
+
+    Returns
+    -------
+    float or ndarray
+        Amplitude A of the carrier displacement, m; a float for a scalar ``omega``.
+    """
+    f = afc_terms(params, omega)
+    amplitude = params.f0 * np.sqrt(f["F7"] / (f["F8"] + f["F9"] + f["F10"]))
+    return _scalar_or_array(amplitude, omega)
+
+
+def linear_response(params, omega):
+    """Complex amplitudes of x and eta from a direct solve of the linearised equations.
+
+    Parameters
+    ----------
+    params : Params
+    omega : float or array_like
+        Forcing frequency, rad/s (>= 0).
+
+    Returns
+    -------
+    x_amp : complex or ndarray of complex
+        Carrier displacement amplitude, m: ``x(t) = Im(x_amp exp(i omega t))``.
+    eta_amp : complex or ndarray of complex
+        Ball angle amplitude, rad, in the same convention.
+    """
+    w = _check_omega(omega)
+    p = params
+    matrix = np.empty(w.shape + (2, 2), dtype=complex)
+    matrix[..., 0, 0] = p.omega0**2 - (1 + p.nu) * w**2 + 2j * p.n_x * w
+    matrix[..., 0, 1] = p.nu * p.rbar * w**2
+    matrix[..., 1, 0] = w**2
+    matrix[..., 1, 1] = p.g - 1.4 * p.rbar * w**2 + 2j * p.n_eta * p.rbar * w
+    load = np.zeros(w.shape + (2, 1), dtype=complex)
+    load[..., 0, 0] = p.f0
+    solution = np.linalg.solve(matrix, load)[..., 0]
+    x_amp, eta_amp = solution[..., 0], solution[..., 1]
+    if np.ndim(omega) == 0:
+        return complex(x_amp), complex(eta_amp)
+    return x_amp, eta_amp
+
+
+@dataclass(frozen=True)
+class LinearPeak:
+    """A local maximum of the linear AFC.
+
+    Attributes
+    ----------
+    omega : float
+        Frequency of the maximum, rad/s.
+    amplitude : float
+        Carrier amplitude there, m.
+    """
+
+    omega: float
+    amplitude: float
+
+
+def _afc_polynomials(params):
+    """Numerator N(s) and denominator D(s) of A^2 / f0^2 as polynomials in s = omega^2."""
+    p = params
+    s = Polynomial([0.0, 1.0])
+    f1_sq = 4 * p.n_x**2 * s
+    f2 = p.g - 1.4 * p.rbar * s
+    f3_sq = 4 * p.n_eta**2 * p.rbar**2 * s
+    f1f3 = 4 * p.n_x * p.n_eta * p.rbar * s  # F1 F3 = 4 n_x n_eta rbar omega^2
+    big_omega = p.omega0**2 - (1 + p.nu) * s
+    f4 = f1f3 - f2 * big_omega
+    f5 = p.nu * p.rbar * s**2
+    f7 = f2**2 + f3_sq
+    denominator = (big_omega**2 + f1_sq) * f7 + 2 * f4 * f5 + f5**2
+    return f7, denominator
+
+
+def linear_peaks(params):
+    """All local maxima of the linear AFC, found from the exact stationarity condition.
+
+    A^2 = f0^2 N(s) / D(s) with polynomials N, D in s = omega^2, so the
+    stationary points are the positive real roots of N' D - N D'. The roots are
+    polished by Newton's method on that polynomial, which makes the frequencies
+    accurate to about 1e-12 relative.
+
+    Parameters
+    ----------
+    params : Params
+
+    Returns
+    -------
+    list of LinearPeak
+        The maxima in ascending frequency (empty when ``f0`` is 0).
+
+    Raises
+    ------
+    ValueError
+        If a mode is undamped (``n_x`` = 0 with ``nu`` = 0 or ``n_eta`` = 0): the
+        AFC is then unbounded.
+    """
+    if params.n_x == 0 and (params.nu == 0 or params.n_eta == 0):
+        raise ValueError(
+            "linear_peaks: the AFC is unbounded for an undamped mode; "
+            "need n_x > 0, or nu > 0 and n_eta > 0"
+        )
+    if params.f0 == 0:
+        return []
+    numerator, denominator = _afc_polynomials(params)
+    stationary = numerator.deriv() * denominator - numerator * denominator.deriv()
+    stationary_d = stationary.deriv()
+    peaks = []
+    for root in stationary.roots():
+        if abs(root.imag) > 1e-6 * max(1.0, abs(root.real)) or root.real <= 0:
+            continue
+        s = root.real
+        for _ in range(8):  # Newton polish on the real axis
+            slope = stationary_d(s)
+            if slope == 0:
+                break
+            step = stationary(s) / slope
+            s -= step
+            if abs(step) <= 1e-15 * s:
+                break
+        if s <= 0:
+            continue
+        # a maximum of N/D: the stationarity polynomial falls through zero
+        h = 1e-6 * s
+        if not (stationary(s - h) > 0 > stationary(s + h)):
+            continue
+        omega = float(np.sqrt(s))
+        peaks.append(LinearPeak(omega, linear_amplitude(params, omega)))
+    return sorted(peaks, key=lambda q: q.omega)

@@ -1,0 +1,182 @@
+"""Execute the notebooks with papermill and build the Jupyter Book.
+
+The flow is one direction::
+
+    notebooks/NN_*.ipynb --papermill--> book/executed/NN_*.ipynb --jupyter-book--> _build/html
+
+Every notebook runs with the ``python3`` kernel of the running interpreter's
+environment, the ``notebooks/`` folder as working directory and a timeout per
+cell. Outputs are written to a staging folder first and only replace the
+previous ones when every notebook succeeded; the HTML is likewise built in a
+staging folder and moved into place only when the build (warnings as errors)
+succeeded. Source notebooks are only read.
+
+Usage::
+
+    python scripts/build_book.py                 # execute all, build _build/html
+    python scripts/build_book.py --execute-only  # only book/executed
+"""
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = ROOT / "notebooks"
+BOOK = ROOT / "book"
+CONFIG = ROOT / "_config.yml"
+CELL_TIMEOUT = 600  # seconds per cell
+
+
+class NotebookFailed(RuntimeError):
+    """A notebook raised while papermill executed it."""
+
+
+def source_notebooks(folder=NOTEBOOKS):
+    """The book's notebooks in reading order: ``NN_name.ipynb`` sorted by name."""
+    return sorted(Path(folder).glob("[0-9][0-9]_*.ipynb"))
+
+
+def _hide_injected_parameters(path):
+    """Collapse papermill's injected-parameters cell in the book (tag ``hide-cell``)."""
+    notebook = json.loads(path.read_text())
+    changed = False
+    for cell in notebook["cells"]:
+        tags = cell.setdefault("metadata", {}).setdefault("tags", [])
+        if "injected-parameters" in tags and "hide-cell" not in tags:
+            tags.append("hide-cell")
+            changed = True
+    if changed:
+        path.write_text(json.dumps(notebook, indent=1, ensure_ascii=False) + "\n")
+
+
+def _failure_message(notebook, error):
+    cell = getattr(error, "cell_index", None)
+    count = getattr(error, "exec_count", None)
+    where = f"cell {cell}" if cell is not None else "a cell"
+    if count is not None:
+        where += f" (execution count {count})"
+    ename = getattr(error, "ename", type(error).__name__)
+    evalue = getattr(error, "evalue", str(error))
+    return f"notebook {notebook.name} failed in {where}: {ename}: {evalue}"
+
+
+def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIMEOUT, quiet=False):
+    """Execute notebooks with papermill into ``out_dir``, all or nothing.
+
+    Parameters
+    ----------
+    out_dir : path
+        Folder for the executed notebooks; replaced only when all succeeded.
+    notebooks : list of path, optional
+        Default: every ``notebooks/NN_*.ipynb``.
+    parameters : dict, optional
+        Parameters injected into every notebook (papermill's ``-p``).
+    timeout : int
+        Seconds allowed per cell.
+
+    Raises
+    ------
+    NotebookFailed
+        Naming the notebook and the failing cell; ``out_dir`` is left untouched.
+    """
+    import papermill
+
+    notebooks = source_notebooks() if notebooks is None else [Path(p) for p in notebooks]
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
+    try:
+        for notebook in notebooks:
+            if not quiet:
+                print(f"executing {notebook.name}", flush=True)
+            target = staging / notebook.name
+            try:
+                papermill.execute_notebook(
+                    str(notebook),
+                    str(target),
+                    parameters=parameters or {},
+                    kernel_name="python3",
+                    cwd=str(notebook.parent),
+                    execution_timeout=timeout,
+                    progress_bar=False,
+                    log_output=False,
+                )
+            except papermill.PapermillExecutionError as error:
+                raise NotebookFailed(_failure_message(notebook, error)) from None
+            except Exception as error:  # timeouts, dead kernels
+                raise NotebookFailed(f"notebook {notebook.name} failed: {error}") from None
+            _hide_injected_parameters(target)
+        if out_dir.exists():
+            shutil.rmtree(out_dir)
+        staging.rename(out_dir)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return sorted(out_dir.glob("*.ipynb"))
+
+
+def build_site(source_dir, html_dir, config=CONFIG):
+    """Build the book in ``source_dir`` (with ``_toc.yml``) into ``html_dir``, warnings as errors.
+
+    The HTML is built in a staging folder and replaces ``html_dir`` only on success.
+    """
+    source_dir, html_dir = Path(source_dir), Path(html_dir)
+    html_dir.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".html-", dir=html_dir.parent))
+    try:
+        command = [
+            str(Path(sys.executable).parent / "jupyter-book"),
+            "build",
+            str(source_dir),
+            "--config",
+            str(config),
+            "--toc",
+            str(source_dir / "_toc.yml"),
+            "--path-output",
+            str(staging),
+            "-W",
+            "-n",
+            "--keep-going",
+        ]
+        result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+        if result.returncode != 0:
+            sys.stderr.write(result.stdout[-20000:] + result.stderr[-20000:])
+            raise RuntimeError(f"jupyter-book build of {source_dir} failed")
+        built = staging / "_build" / "html"
+        if html_dir.exists():
+            shutil.rmtree(html_dir)
+        built.rename(html_dir)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return html_dir / "index.html"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--executed", default=str(BOOK / "executed"), help="executed notebooks")
+    parser.add_argument("--html", default=str(ROOT / "_build" / "html"), help="site folder")
+    parser.add_argument("--timeout", type=int, default=CELL_TIMEOUT, help="seconds per cell")
+    parser.add_argument("--execute-only", action="store_true", help="do not build the HTML")
+    args = parser.parse_args(argv)
+    try:
+        execute_notebooks(args.executed, timeout=args.timeout)
+    except NotebookFailed as error:
+        print(f"make book: {error}; nothing from this run was published", file=sys.stderr)
+        return 1
+    if args.execute_only:
+        return 0
+    try:
+        index = build_site(BOOK, Path(args.html))
+    except RuntimeError as error:
+        print(f"make book: {error}; the previous site is unchanged", file=sys.stderr)
+        return 1
+    print(f"book built: {index.relative_to(ROOT) if index.is_relative_to(ROOT) else index}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,38 @@
+import importlib.util
+import shutil
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _load_build_book():
+    spec = importlib.util.spec_from_file_location("build_book", ROOT / "scripts" / "build_book.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="session")
+def build_book():
+    """The book's build script (scripts/build_book.py) as a module."""
+    return _load_build_book()
+
+
+@pytest.fixture(scope="session")
+def executed_notebooks(tmp_path_factory, build_book):
+    """Every notebook executed once by papermill with its default parameters."""
+    out_dir = tmp_path_factory.mktemp("book") / "executed"
+    paths = build_book.execute_notebooks(out_dir, quiet=True)
+    return {path.stem: path for path in paths}
+
+
+@pytest.fixture(scope="session")
+def built_site(tmp_path_factory, build_book, executed_notebooks):
+    """The book built from a copy of book/ and the executed notebooks, warnings as errors."""
+    source = tmp_path_factory.mktemp("source") / "book"
+    shutil.copytree(ROOT / "book", source, ignore=shutil.ignore_patterns("executed", ".*"))
+    shutil.copytree(next(iter(executed_notebooks.values())).parent, source / "executed")
+    index = build_book.build_site(source, tmp_path_factory.mktemp("site") / "html")
+    return index.parent

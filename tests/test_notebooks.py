@@ -1,0 +1,126 @@
+"""The notebooks under papermill, the source notebooks, and the built book."""
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SOURCES = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+EXPECTED = ["01_model", "02_linear_afc", "03_optimum_tuning"]
+
+
+def load(path):
+    return json.loads(Path(path).read_text())
+
+
+def test_the_book_has_its_notebooks():
+    names = [p.stem for p in SOURCES]
+    assert names[: len(EXPECTED)] == EXPECTED
+    toc = (ROOT / "book" / "_toc.yml").read_text()
+    for name in names:
+        assert f"executed/{name}" in toc, f"{name} is not in book/_toc.yml"
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: p.stem)
+def test_source_notebook_is_clean(path):
+    notebook = load(path)
+    assert notebook["metadata"]["kernelspec"]["name"] == "python3"
+    code = [c for c in notebook["cells"] if c["cell_type"] == "code"]
+    for cell in code:
+        assert cell.get("outputs") == [], f"{path.name} holds outputs"
+        assert cell.get("execution_count") is None, f"{path.name} holds execution counts"
+    tagged = [c for c in code if "parameters" in c["metadata"].get("tags", [])]
+    assert len(tagged) == 1, f"{path.name} needs exactly one cell tagged 'parameters'"
+    # the parameters cell holds plain assignments only, so papermill can override them
+    for line in "".join(tagged[0]["source"]).splitlines():
+        stripped = line.split("#")[0].strip()
+        assert not stripped or re.match(r"^[A-Za-z_]\w* = ", stripped), line
+
+
+@pytest.mark.parametrize("name", EXPECTED)
+def test_notebook_executes_without_errors(executed_notebooks, name):
+    notebook = load(executed_notebooks[name])
+    errors = [
+        output
+        for cell in notebook["cells"]
+        for output in cell.get("outputs", [])
+        if output.get("output_type") == "error"
+    ]
+    assert not errors
+    images = [
+        output
+        for cell in notebook["cells"]
+        for output in cell.get("outputs", [])
+        if "image/png" in output.get("data", {})
+    ]
+    assert images, f"{name} draws no figure"
+
+
+def test_failing_notebook_stops_and_publishes_nothing(build_book, tmp_path):
+    failing = tmp_path / "src" / "99_fails.ipynb"
+    failing.parent.mkdir()
+    sources = ["x = 1", "raise RuntimeError('boom')"]
+    cells = [{"cell_type": "code", "metadata": {}, "source": s, "outputs": []} for s in sources]
+    for number, cell in enumerate(cells):
+        cell.update(execution_count=None, id=f"cell-{number}")
+    failing.write_text(
+        json.dumps(
+            {
+                "cells": cells,
+                "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3"}},
+                "nbformat": 4,
+                "nbformat_minor": 5,
+            }
+        )
+    )
+    before = failing.read_text()
+    out_dir = tmp_path / "executed"
+    out_dir.mkdir()
+    (out_dir / "previous.ipynb").write_text("{}")
+    with pytest.raises(build_book.NotebookFailed) as error:
+        build_book.execute_notebooks(out_dir, notebooks=[failing], quiet=True)
+    message = str(error.value)
+    assert "99_fails.ipynb" in message and "cell 1" in message and "boom" in message
+    assert sorted(p.name for p in out_dir.iterdir()) == ["previous.ipynb"]
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".executed")]
+    assert failing.read_text() == before  # the source is never written to
+
+
+def test_injected_parameters_run_and_are_collapsed(build_book, tmp_path):
+    source = ROOT / "notebooks" / "02_linear_afc.ipynb"
+    before = source.read_text()
+    (path,) = build_book.execute_notebooks(
+        tmp_path / "out", notebooks=[source], parameters={"nu": 0.1, "n_points": 201}, quiet=True
+    )
+    cells = load(path)["cells"]
+    injected = [c for c in cells if "injected-parameters" in c["metadata"].get("tags", [])]
+    assert len(injected) == 1 and "hide-cell" in injected[0]["metadata"]["tags"]
+    assert "nu = 0.1" in "".join(injected[0]["source"])
+    assert source.read_text() == before
+
+
+def test_built_book_has_every_page_with_figures(built_site):
+    assert (built_site / "index.html").is_file()
+    intro = (built_site / "intro.html").read_text()
+    assert "ball vibration absorber" in intro.lower()
+    for name in EXPECTED:
+        page = (built_site / "executed" / f"{name}.html").read_text()
+        images = re.findall(r'<img[^>]+src="([^"]+)"', page)
+        assert images, f"{name}.html shows no figure"
+        for src in images:
+            assert (built_site / "executed" / src).resolve().is_file(), src
+        assert "Traceback" not in page
+
+
+def test_figures_are_numbered_and_name_the_paper(built_site):
+    pages = {n: (built_site / "executed" / f"{n}.html").read_text() for n in EXPECTED}
+    for paper_figure, name in [(2, "03_optimum_tuning"), (3, "03_optimum_tuning")]:
+        assert f"The paper’s Fig. {paper_figure}" in pages[name] or (
+            f"The paper's Fig. {paper_figure}" in pages[name]
+        )
+    for fig in (4, 5):
+        assert f"Fig. {fig}" in pages["02_linear_afc"]
+    assert re.search(r"Fig\. \d+", pages["02_linear_afc"])  # Sphinx's own numbering
+    assert 'class="caption-number"' in pages["02_linear_afc"]

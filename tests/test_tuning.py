@@ -1,0 +1,88 @@
+import dataclasses
+
+import numpy as np
+import pytest
+
+from bva_lib import (
+    PAPER,
+    Params,
+    equal_height_n_eta,
+    equal_height_rbar,
+    fixed_point_frequencies,
+    linear_response,
+)
+
+
+def height_difference_direct(params):
+    """|X(omega1)| - |X(omega2)| from the direct complex solve, not from (5.1)."""
+    omega1, omega2 = fixed_point_frequencies(params)
+    x, _ = linear_response(params, np.array([omega1, omega2]))
+    return abs(x[0]) - abs(x[1])
+
+
+def test_fixed_point_frequencies_paper():
+    omega1, omega2 = fixed_point_frequencies(PAPER)
+    assert omega1 == pytest.approx(1.16540, abs=1e-5)
+    assert omega2 == pytest.approx(1.36414, abs=1e-5)
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.01, 0.05, 0.2, 1.0])
+def test_fixed_points_solve_the_quadratic(nu):
+    # ((1 + nu) gamma^2 - 1)^2 = nu / (2 + nu), solved as a polynomial in gamma^2
+    p = dataclasses.replace(PAPER, nu=nu, omega0=2.0)
+    roots = np.sort(np.roots([(1 + nu) ** 2, -2 * (1 + nu), 1 - nu / (2 + nu)]).real)
+    np.testing.assert_allclose(np.array(fixed_point_frequencies(p)) ** 2, 4.0 * roots, rtol=1e-12)
+
+
+def test_equal_height_rbar_paper():
+    assert equal_height_rbar(PAPER, n_eta=0.18) == pytest.approx(4.5593, abs=5e-4)
+    assert equal_height_rbar(PAPER) == equal_height_rbar(PAPER, n_eta=0.18)
+
+
+def test_equal_height_n_eta_paper():
+    roots = equal_height_n_eta(PAPER, rbar=4.559)
+    np.testing.assert_allclose(roots, [0.0294, 0.1792], atol=5e-4)
+    assert np.all(np.diff(roots) > 0)
+
+
+SYSTEMS = [
+    Params(omega0=2.0, nu=0.02, n_x=0.02, f0=0.1, rbar=1.8, n_eta=0.15),
+    Params(omega0=0.8, nu=0.1, n_x=0.01, f0=0.5, rbar=12.0, n_eta=0.1),
+    Params(omega0=4.0, nu=0.05, n_x=0.08, f0=1.0, rbar=0.4, n_eta=0.5),
+]
+
+
+@pytest.mark.parametrize("params", SYSTEMS)
+def test_equal_height_rbar_other_systems(params):
+    rbar = equal_height_rbar(params)
+    tuned = dataclasses.replace(params, rbar=rbar)
+    height = abs(linear_response(tuned, fixed_point_frequencies(tuned)[0])[0])
+    assert abs(height_difference_direct(tuned)) < 1e-9 * height
+    # it is a genuine crossing: the difference changes sign across it
+    below = height_difference_direct(dataclasses.replace(params, rbar=rbar * 0.99))
+    above = height_difference_direct(dataclasses.replace(params, rbar=rbar * 1.01))
+    assert below * above < 0
+
+
+@pytest.mark.parametrize("params", SYSTEMS)
+def test_equal_height_n_eta_other_systems(params):
+    rbar = equal_height_rbar(params)
+    roots = equal_height_n_eta(params, rbar=rbar)
+    assert len(roots) >= 1
+    for n_eta in roots:
+        tuned = dataclasses.replace(params, rbar=rbar, n_eta=n_eta)
+        height = abs(linear_response(tuned, fixed_point_frequencies(tuned)[0])[0])
+        assert abs(height_difference_direct(tuned)) < 1e-9 * height
+    # brute force: sign changes of the direct-solve difference on a fine independent grid
+    grid = params.omega0 * np.geomspace(1e-4, 10, 20001)
+    signs = np.sign(
+        [height_difference_direct(dataclasses.replace(params, rbar=rbar, n_eta=n)) for n in grid]
+    )
+    assert np.count_nonzero(signs[1:] != signs[:-1]) == len(roots)
+
+
+def test_tuning_needs_an_absorber():
+    with pytest.raises(ValueError, match="nu must be > 0"):
+        equal_height_rbar(dataclasses.replace(PAPER, nu=0.0))
+    with pytest.raises(ValueError, match="nu must be > 0"):
+        equal_height_n_eta(dataclasses.replace(PAPER, nu=0.0))
