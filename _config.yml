@@ -35,6 +35,10 @@ sphinx:
       default_mode: light
     html_show_copyright: false
     numfig: true
+    numfig_format:
+      figure: "Figure %s"
+      table: "Table %s"
     bibtex_reference_style: author_year
     nb_merge_streams: true
+    nb_render_markdown_format: myst
     suppress_warnings: ["mystnb.unknown_mime_type"]

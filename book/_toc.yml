@@ -6,6 +6,9 @@ parts:
       - file: executed/01_model
       - file: executed/02_linear_afc
       - file: executed/03_optimum_tuning
+      - file: executed/04_friction_time
+      - file: executed/05_friction_frequency
+      - file: executed/06_contact_reaction
   - caption: Back matter
     chapters:
       - file: references

@@ -6,9 +6,18 @@ equations of motion, the linear amplitude-frequency characteristic, the
 equal-peaks tuning, and one plotting style for the whole book.
 """
 
+from .contact import normal_reaction, required_friction, tangential_reaction
 from .linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linear_response
-from .model import accelerations, rhs
+from .model import accelerations, energy, power, rhs
 from .params import PAPER, G, Params
+from .simulate import (
+    Simulation,
+    SteadyState,
+    SteadyStateSweep,
+    simulate,
+    steady_state,
+    steady_state_sweep,
+)
 from .tuning import (
     equal_height_n_eta,
     equal_height_rbar,
@@ -27,6 +36,17 @@ __all__ = [
     "linear_response",
     "accelerations",
     "rhs",
+    "energy",
+    "power",
+    "normal_reaction",
+    "tangential_reaction",
+    "required_friction",
+    "Simulation",
+    "SteadyState",
+    "simulate",
+    "steady_state",
+    "SteadyStateSweep",
+    "steady_state_sweep",
     "fixed_point_frequencies",
     "fixed_point_heights",
     "equal_height_rbar",

@@ -17,7 +17,7 @@ so it is never singular and the accelerations follow by Cramer's rule.
 
 import numpy as np
 
-__all__ = ["accelerations", "rhs", "mass_matrix", "forcing"]
+__all__ = ["accelerations", "rhs", "mass_matrix", "forcing", "energy", "power"]
 
 
 def mass_matrix(params, eta):
@@ -112,3 +112,49 @@ def rhs(t, y, params, omega):
     y = np.asarray(y, dtype=float)
     x_ddot, eta_ddot = accelerations(params, t, y, omega)
     return np.array([y[1], x_ddot, y[3], eta_ddot])
+
+
+def energy(params, y):
+    """Mechanical energy of carrier and ball per carrier mass, J/kg.
+
+    Kinetic (carrier, ball centre, ball spin J = 0.4 m r^2) plus potential (spring,
+    gravity on the ball, zero with the ball at the bottom)::
+
+        e = (1 + nu)/2 x'^2 - nu rbar cos(eta) x' eta' + 0.7 nu rbar^2 eta'^2
+            + omega0^2 x^2 / 2 + nu g rbar (1 - cos eta)
+
+    Parameters
+    ----------
+    params : Params
+    y : array_like, shape (4,) or (4, n)
+        State ``(x, x_dot, eta, eta_dot)``.
+
+    Returns
+    -------
+    float or ndarray
+        Energy per carrier mass, J/kg (m^2/s^2).
+    """
+    x, xd, eta, etad = (np.asarray(v, dtype=float) for v in y)
+    p = params
+    kinetic = (
+        (1 + p.nu) / 2 * xd**2
+        - p.nu * p.rbar * np.cos(eta) * xd * etad
+        + 0.7 * p.nu * p.rbar**2 * etad**2
+    )
+    potential = p.omega0**2 * x**2 / 2 + p.nu * p.g * p.rbar * (1 - np.cos(eta))
+    return kinetic + potential
+
+
+def power(params, t, y, omega):
+    """Power of the external force and power dissipated by the two dampers, per carrier mass.
+
+    Returns
+    -------
+    input_power, dissipated_power : float or ndarray
+        ``f0 sin(omega t) x'`` and ``2 n_x x'^2 + 2 n_eta nu rbar^2 eta'^2``, W/kg.
+        Along a solution, d(energy)/dt = input_power - dissipated_power.
+    """
+    xd, etad = np.asarray(y[1], dtype=float), np.asarray(y[3], dtype=float)
+    p = params
+    dissipated = 2 * p.n_x * xd**2 + 2 * p.n_eta * p.nu * p.rbar**2 * etad**2
+    return p.f0 * np.sin(omega * t) * xd, dissipated

@@ -49,6 +49,7 @@ PAPER_VALUES = {
         PaperValue("n_eta_opt", "lower-amplitude equal-height n_eta", 0.18, 2, "1/s", "Fig. 3"),
         PaperValue("peak_tuned", "AFC maximum with the tuned absorber", 1.03, 2, "m", "Fig. 4"),
         PaperValue("peak_bare", "AFC maximum without absorber", 3.774, 3, "m", "Fig. 5"),
+        PaperValue("mu_max_omega2", "largest mu for rolling at omega2", 0.296, 3, "", "Fig. 6"),
         PaperValue("reduction", "reduction of the resonant amplitude", 3.5, 1, "", "Sec. VII"),
     ]
 }

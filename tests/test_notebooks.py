@@ -8,7 +8,14 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
-EXPECTED = ["01_model", "02_linear_afc", "03_optimum_tuning"]
+EXPECTED = [
+    "01_model",
+    "02_linear_afc",
+    "03_optimum_tuning",
+    "04_friction_time",
+    "05_friction_frequency",
+    "06_contact_reaction",
+]
 
 
 def load(path):
@@ -114,13 +121,28 @@ def test_built_book_has_every_page_with_figures(built_site):
         assert "Traceback" not in page
 
 
-def test_figures_are_numbered_and_name_the_paper(built_site):
-    pages = {n: (built_site / "executed" / f"{n}.html").read_text() for n in EXPECTED}
-    for paper_figure, name in [(2, "03_optimum_tuning"), (3, "03_optimum_tuning")]:
-        assert f"The paper’s Fig. {paper_figure}" in pages[name] or (
-            f"The paper's Fig. {paper_figure}" in pages[name]
-        )
-    for fig in (4, 5):
-        assert f"Fig. {fig}" in pages["02_linear_afc"]
-    assert re.search(r"Fig\. \d+", pages["02_linear_afc"])  # Sphinx's own numbering
-    assert 'class="caption-number"' in pages["02_linear_afc"]
+PAPER_FIGURES = {
+    2: "03_optimum_tuning",
+    3: "03_optimum_tuning",
+    4: "02_linear_afc",
+    5: "02_linear_afc",
+    6: "04_friction_time",
+    7: "05_friction_frequency",
+    8: "06_contact_reaction",
+}
+
+
+def captions(page):
+    """The text of every figure caption of a built page."""
+    found = re.findall(r"<figcaption>(.*?)</figcaption>", page, flags=re.S)
+    return [re.sub(r"<[^>]+>", "", c).replace("\u2019", "'") for c in found]
+
+
+@pytest.mark.parametrize(("paper_figure", "name"), PAPER_FIGURES.items())
+def test_paper_figures_are_numbered_captions(built_site, paper_figure, name):
+    page = (built_site / "executed" / f"{name}.html").read_text()
+    texts = captions(page)
+    assert texts and all(re.match(r"\s*Figure \d+", t) for t in texts), texts
+    assert any(
+        f"paper's Fig. {paper_figure}" in t or f"paper's Figs. {paper_figure}" in t for t in texts
+    ), texts
