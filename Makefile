@@ -7,13 +7,14 @@ VENV := .venv
 BIN := $(VENV)/bin
 ENV_STAMP := $(VENV)/.environment-installed
 PKG_STAMP := $(VENV)/.bva_lib-installed
-LINTED := bva_lib tests scripts notebooks
+LINTED := bva_lib tests scripts benchmarks notebooks
 
-.PHONY: book test lint format venv clean help
+.PHONY: book test bench format venv clean help
 
 help:
 	@echo "make book   execute every notebook and build the HTML book in _build/html"
 	@echo "make test   run the whole test suite (style, library, notebooks, book build)"
+	@echo "make bench  time the nonlinear frequency response against brute force"
 	@echo "make format reformat the code with ruff"
 	@echo "make clean  remove generated files (the venv stays)"
 
@@ -39,6 +40,9 @@ test: $(PKG_STAMP)
 	$(BIN)/ruff check $(LINTED)
 	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/python -m pytest
+
+bench: $(PKG_STAMP)
+	$(BIN)/python benchmarks/bench_frequency_response.py
 
 format: $(PKG_STAMP)
 	$(BIN)/ruff format $(LINTED)

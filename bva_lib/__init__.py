@@ -6,10 +6,12 @@ equations of motion, the linear amplitude-frequency characteristic, the
 equal-peaks tuning, and one plotting style for the whole book.
 """
 
+from .backbone import ball_free_frequency
 from .contact import normal_reaction, required_friction, tangential_reaction
 from .linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linear_response
 from .model import accelerations, energy, power, rhs
 from .params import PAPER, G, Params
+from .periodic import FrequencyResponse, continuation, frequency_response
 from .simulate import (
     Simulation,
     SteadyState,
@@ -47,6 +49,10 @@ __all__ = [
     "steady_state",
     "SteadyStateSweep",
     "steady_state_sweep",
+    "FrequencyResponse",
+    "frequency_response",
+    "continuation",
+    "ball_free_frequency",
     "fixed_point_frequencies",
     "fixed_point_heights",
     "equal_height_rbar",

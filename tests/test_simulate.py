@@ -5,7 +5,8 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import cumulative_simpson, solve_ivp
+from reference import brute_force
+from scipy.integrate import cumulative_simpson
 
 from bva_lib import (
     PAPER,
@@ -41,32 +42,13 @@ def test_paper_friction_at_omega2(paper_steady):
     assert s.mu_max >= np.max(s.mu) and s.normal_min <= np.min(s.normal)
 
 
-def brute_force(params, omega, periods, samples=4000):
-    """Independent route: one long solve_ivp run from rest, the last period sampled densely.
-
-    The friction ratio is formed here from Newton's law for the ball (tangential force
-    0.4 m rbar |eta''| from the spin, normal force from (6.4)), not from (6.7).
-    """
-    period = 2 * math.pi / omega
-    solution = solve_ivp(
-        rhs, (0, periods * period), [0, 0, 0, 0], args=(params, omega), method="DOP853",
-        rtol=1e-11, atol=1e-13, dense_output=True,
-    )  # fmt: skip
-    t = (periods - 1) * period + np.linspace(0, period, samples)
-    y = solution.sol(t)
-    acc = rhs(t, y, params, omega)
-    normal = np.cos(y[2]) + (acc[1] * np.sin(y[2]) + params.rbar * y[3] ** 2) / params.g
-    tangential = 0.4 * params.rbar * np.abs(acc[3]) / params.g
-    return np.ptp(y[0]) / 2, np.max(tangential / normal), np.min(normal)
-
-
 @pytest.mark.parametrize(
     ("params", "omega"),
     [(PAPER, 1.1), (PAPER, OMEGA2), (PAPER, 1.325), (PAPER, 1.4), (OTHER, 1.9), (OTHER, 2.3)],
 )
 def test_steady_state_agrees_with_brute_force(params, omega):
     s = steady_state(params, omega)
-    amplitude, mu_max, normal_min = brute_force(params, omega, periods=400)
+    amplitude, mu_max, normal_min, _ = brute_force(params, omega, periods=400)
     assert s.converged
     assert s.x_amplitude == pytest.approx(amplitude, rel=1e-4)
     assert s.mu_max == pytest.approx(mu_max, rel=1e-4)
@@ -78,7 +60,7 @@ def test_sweep_is_the_steady_states_and_matches_brute_force():
     sweep = steady_state_sweep(OTHER, omega)
     assert sweep.valid.all() and sweep.converged.all()
     for i, w in enumerate(omega):
-        amplitude, mu_max, normal_min = brute_force(OTHER, w, periods=400)
+        amplitude, mu_max, normal_min, _ = brute_force(OTHER, w, periods=400)
         assert sweep.x_amplitude[i] == pytest.approx(amplitude, rel=1e-4)
         assert sweep.mu_max[i] == pytest.approx(mu_max, rel=1e-4)
         assert sweep.normal_min[i] == pytest.approx(normal_min, rel=1e-4)

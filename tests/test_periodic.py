@@ -1,0 +1,173 @@
+"""Harmonic balance, continuation, stability and the backbone, against independent routes."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from reference import brute_force
+from scipy.integrate import solve_ivp
+
+from bva_lib import (
+    PAPER,
+    Params,
+    ball_free_frequency,
+    frequency_response,
+    linear_amplitude,
+    rhs,
+    steady_state,
+)
+from bva_lib.backbone import ball_amplitude_at_frequency
+from bva_lib.periodic import HarmonicBalance, continuation
+
+OTHER = Params(omega0=2.2, nu=0.08, n_x=0.05, f0=0.05 * 9.81, rbar=1.6, n_eta=0.3)
+# a lightly damped absorber whose response folds over near omega = 1.11 rad/s
+FOLDING = dataclasses.replace(PAPER, n_eta=0.03, f0=0.02 * 9.81)
+
+
+@pytest.mark.parametrize(
+    ("params", "omegas"),
+    [(PAPER, [1.05, 1.2, 1.3641441, 1.55]), (OTHER, [1.8, 2.15, 2.5])],
+)
+def test_frequency_response_agrees_with_brute_force(params, omegas):
+    response = frequency_response(params, omegas)
+    assert response.valid.all() and response.stable.all() and not response.coexisting.any()
+    for i, omega in enumerate(omegas):
+        amplitude, mu_max, normal_min, _ = brute_force(params, omega, periods=400)
+        assert response.x_amplitude[i] == pytest.approx(amplitude, rel=1e-4)
+        assert response.mu_max[i] == pytest.approx(mu_max, rel=1e-4)
+        assert response.normal_min[i] == pytest.approx(normal_min, rel=1e-4)
+
+
+def test_frequency_response_agrees_with_steady_state():
+    omegas = [1.1, 1.25, 1.33, 1.45]
+    response = frequency_response(PAPER, omegas)
+    for i, omega in enumerate(omegas):
+        s = steady_state(PAPER, omega, tol=1e-9)
+        assert response.x_amplitude[i] == pytest.approx(s.x_amplitude, rel=1e-6)
+        assert response.eta_amplitude[i] == pytest.approx(s.eta_amplitude, rel=1e-6)
+        assert response.mu_max[i] == pytest.approx(s.mu_max, rel=1e-6)
+        assert response.normal_min[i] == pytest.approx(s.normal_min, rel=1e-6)
+
+
+def test_small_force_limit_is_the_linear_afc():
+    weak = dataclasses.replace(PAPER, f0=0.0005 * 9.81)
+    omega = np.linspace(0.9, 1.7, 41)
+    response = frequency_response(weak, omega)
+    np.testing.assert_allclose(response.x_amplitude, linear_amplitude(weak, omega), rtol=1e-3)
+
+
+def test_harmonic_balance_jacobian_by_finite_differences():
+    hb = HarmonicBalance(OTHER)
+    z = hb.linear_guess(2.1) + np.random.default_rng(0).normal(scale=0.01, size=2 * hb.nc)
+    _, J, dR = hb.residual(z, 2.1, jacobian=True)
+    h = 1e-6
+    J_fd = np.array([(hb.residual(z + h * e, 2.1) - hb.residual(z - h * e, 2.1)) / (2 * h)
+                     for e in np.eye(len(z))]).T  # fmt: skip
+    np.testing.assert_allclose(J, J_fd, atol=1e-7)
+    np.testing.assert_allclose(dR, (hb.residual(z, 2.1 + h) - hb.residual(z, 2.1 - h)) / (2 * h),
+                               atol=1e-7)  # fmt: skip
+
+
+@pytest.mark.parametrize(("params", "omega"), [(PAPER, 1.3641441), (OTHER, 2.0)])
+def test_floquet_multipliers_against_integrated_monodromy(params, omega):
+    hb = HarmonicBalance(params)
+    z, _ = hb.solve(omega, hb.linear_guess(omega))
+    orbit = hb.orbit(z, omega)
+    # the state at phase 0 from the Fourier series, then the flow's Jacobian by finite differences
+    cx, ce = z[: hb.nc], z[hb.nc :]
+    b0, db0 = hb.basis(0.0), hb.basis(0.0) @ hb.D
+    y0 = np.array([b0 @ cx, omega * db0 @ cx, b0 @ ce, omega * db0 @ ce])
+    period, h = 2 * math.pi / omega, 1e-6
+
+    def flow(y):
+        return solve_ivp(rhs, (0, period), y, args=(params, omega), method="DOP853",
+                         rtol=1e-12, atol=1e-14).y[:, -1]  # fmt: skip
+
+    np.testing.assert_allclose(flow(y0), y0, atol=1e-8)  # it is periodic
+    monodromy = np.array([(flow(y0 + h * e) - flow(y0 - h * e)) / (2 * h) for e in np.eye(4)]).T
+    expected = np.sort(np.abs(np.linalg.eigvals(monodromy)))
+    np.testing.assert_allclose(np.sort(np.abs(orbit.multipliers)), expected, atol=1e-6)
+    assert orbit.stable
+
+
+def test_folds_are_followed_and_the_middle_branch_is_unstable():
+    hb = HarmonicBalance(FOLDING)
+    branch = continuation(hb, 1.0, 1.3)
+    assert len(branch.folds) == 2
+    low, high = sorted(branch.folds)
+    inside = (branch.omega > low) & (branch.omega < high)
+    # between the folds the curve passes three times; its middle pass is unstable
+    assert not branch.stable.all() and branch.stable[0] and branch.stable[-1]
+    omega = (low + high) / 2
+    response = frequency_response(FOLDING, [omega])
+    orbits = response.orbits[0]
+    assert len(orbits) == 3 and response.coexisting[0] and inside.any()
+    assert sorted(o.stable for o in orbits) == [False, True, True]
+
+
+def test_up_and_down_sweeps_land_on_the_coexisting_orbits():
+    """Brute force, hysteresis: sweep up and down, each frequency starting from the last state."""
+    hb = HarmonicBalance(FOLDING)
+    branch = continuation(hb, 1.0, 1.3, describe=False)
+    low, high = sorted(branch.folds)
+    omegas = np.linspace(low - 0.004, high + 0.004, 5)
+    response = frequency_response(FOLDING, omegas, check_from_rest=False)
+    ends = {}
+    for name, order in (("up", omegas), ("down", omegas[::-1])):
+        y, found = (0, 0, 0, 0), {}
+        for omega in order:
+            amplitude, _, _, y = brute_force(FOLDING, omega, periods=300, y0=y)
+            found[omega] = amplitude
+        ends[name] = found
+    middle = omegas[2]
+    up, down = ends["up"][middle], ends["down"][middle]
+    assert abs(up - down) > 0.05 * max(up, down)  # hysteresis: two different states
+    stable = [o.x_amplitude for o in response.orbits[2] if o.stable]
+    for amplitude in (up, down):
+        assert min(abs(amplitude - s) for s in stable) < 1e-4 * amplitude
+
+
+def test_leaving_the_domain_is_reported():
+    strong = dataclasses.replace(PAPER, f0=0.1 * 9.81)
+    response = frequency_response(strong, [1.0, 1.3641441])
+    assert response.valid.tolist() == [True, False]
+    assert math.isnan(response.mu_max[1]) and np.isfinite(response.mu_max[0])
+
+
+@pytest.mark.parametrize("bad", [[], [1.0, -1.0], [1.0, math.nan]])
+def test_bad_frequencies(bad):
+    with pytest.raises(ValueError, match="omega"):
+        frequency_response(PAPER, bad)
+
+
+@pytest.mark.parametrize("amplitude", [0.05, 0.4, 1.0, 1.5, 2.5])
+def test_backbone_against_a_timed_pendulum(amplitude):
+    """The elliptic-integral frequency against a numerically timed free ball."""
+    p = PAPER
+    w0 = p.omega_abs
+
+    def ball(t, y):
+        return [y[1], -(w0**2) * math.sin(y[0])]
+
+    def crossing(t, y):
+        return y[0]
+
+    crossing.direction = -1  # released at +amplitude, first downward zero crossing = T/4
+    run = solve_ivp(ball, (0, 100), [amplitude, 0.0], events=crossing, rtol=1e-12, atol=1e-14)
+    quarter = run.t_events[0][0]
+    assert ball_free_frequency(p, amplitude) == pytest.approx(
+        2 * math.pi / (4 * quarter), rel=1e-9
+    )
+
+
+def test_backbone_limits_and_inverse():
+    assert ball_free_frequency(PAPER, 0.0) == pytest.approx(PAPER.omega_abs, rel=1e-15)
+    amplitudes = np.array([0.1, 0.7, 1.3])
+    frequencies = ball_free_frequency(PAPER, amplitudes)
+    assert np.all(np.diff(frequencies) < 0)  # softening: slower at larger swings
+    np.testing.assert_allclose(
+        ball_amplitude_at_frequency(PAPER, frequencies), amplitudes, rtol=1e-9
+    )
+    with pytest.raises(ValueError, match="eta_amplitude"):
+        ball_free_frequency(PAPER, 3.5)
