@@ -9,6 +9,10 @@ parts:
       - file: executed/04_friction_time
       - file: executed/05_friction_frequency
       - file: executed/06_contact_reaction
+  - caption: Beyond the paper
+    chapters:
+      - file: executed/07_nonlinear_afc
+      - file: executed/08_nonlinear_tuning
   - caption: Back matter
     chapters:
       - file: references

@@ -15,6 +15,8 @@ EXPECTED = [
     "04_friction_time",
     "05_friction_frequency",
     "06_contact_reaction",
+    "07_nonlinear_afc",
+    "08_nonlinear_tuning",
 ]
 
 
