@@ -12,7 +12,8 @@ from .linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linea
 from .model import accelerations, energy, power, rhs
 from .params import PAPER, G, Params
 from .periodic import FrequencyResponse, continuation, frequency_response
-from .simulate import (
+from .sliding import SlidingSimulation, SlidingSteadyState, simulate_sliding, steady_state_sliding
+from .time_domain import (
     Simulation,
     SteadyState,
     SteadyStateSweep,
@@ -53,6 +54,10 @@ __all__ = [
     "frequency_response",
     "continuation",
     "ball_free_frequency",
+    "SlidingSimulation",
+    "SlidingSteadyState",
+    "simulate_sliding",
+    "steady_state_sliding",
     "fixed_point_frequencies",
     "fixed_point_heights",
     "equal_height_rbar",

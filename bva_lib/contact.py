@@ -87,7 +87,8 @@ def required_friction(params, eta, eta_dot, eta_ddot):
     -------
     float or ndarray
         |R_tau| / R_N, dimensionless; NaN where the normal reaction is not positive
-        (the ball has left the surface: no friction coefficient keeps it rolling).
+        (the ball has left the surface: no friction coefficient keeps it rolling) and
+        where |eta| >= pi/2 (outside the model).
     """
     eta = np.asarray(eta, dtype=float)
     p = params
@@ -99,5 +100,6 @@ def required_friction(params, eta, eta_dot, eta_ddot):
         + eta_dot**2 * np.cos(eta)
     )
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(denominator > 0, numerator / denominator, np.nan)
+        inside = (denominator > 0) & (np.abs(eta) < np.pi / 2)
+        ratio = np.where(inside, numerator / denominator, np.nan)
     return ratio if ratio.ndim else float(ratio)

@@ -17,28 +17,7 @@ so it is never singular and the accelerations follow by Cramer's rule.
 
 import numpy as np
 
-__all__ = ["accelerations", "rhs", "mass_matrix", "forcing", "energy", "power"]
-
-
-def mass_matrix(params, eta):
-    """Mass matrix of (4.13)-(4.14) divided by M.
-
-    Parameters
-    ----------
-    params : Params
-    eta : float or ndarray
-        Ball angle, rad.
-
-    Returns
-    -------
-    ndarray, shape (..., 2, 2)
-        Rows: the carrier equation (4.13) and the ball equation (4.14); columns:
-        the coefficients of x'' (1) and eta'' (m).
-    """
-    c = np.cos(eta)
-    one = np.ones_like(c)
-    rows = [[(1 + params.nu) * one, -params.nu * params.rbar * c], [c, -1.4 * params.rbar * one]]
-    return np.moveaxis(np.array(rows, dtype=float), (0, 1), (-2, -1))
+__all__ = ["accelerations", "rhs", "forcing", "energy", "power"]
 
 
 def forcing(params, t, y, omega):
@@ -47,7 +26,7 @@ def forcing(params, t, y, omega):
     Returns
     -------
     tuple of ndarray
-        ``(b_x, b_eta)`` in m/s^2, such that ``mass_matrix @ (x'', eta'') = (b_x, b_eta)``.
+        ``(b_x, b_eta)`` in m/s^2: the mass matrix times (x'', eta'') equals them.
     """
     x, xd, eta, etad = (np.asarray(v, dtype=float) for v in y)
     p = params

@@ -538,7 +538,7 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, **s
     -------
     FrequencyResponse
     """
-    from .simulate import steady_state
+    from .time_domain import steady_state
 
     steady_options = {"max_periods": 800} | steady_options
     omega = np.atleast_1d(np.asarray(omega, dtype=float))

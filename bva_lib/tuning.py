@@ -17,7 +17,6 @@ from .linear import linear_amplitude
 __all__ = [
     "fixed_point_frequencies",
     "fixed_point_heights",
-    "height_difference",
     "equal_height_rbar",
     "equal_height_n_eta",
 ]
@@ -67,13 +66,6 @@ def fixed_point_heights(params, name, values):
     return np.array(heights)
 
 
-def height_difference(params, **changes):
-    """A(omega1) - A(omega2), m, of ``dataclasses.replace(params, **changes)``."""
-    p = dataclasses.replace(params, **changes) if changes else params
-    omega1, omega2 = fixed_point_frequencies(p)
-    return linear_amplitude(p, omega1) - linear_amplitude(p, omega2)
-
-
 def _roots_on_grid(function, grid):
     """All sign changes of ``function`` on ``grid``, each refined by Brent's method."""
     values = np.array([function(v) for v in grid])
@@ -82,7 +74,9 @@ def _roots_on_grid(function, grid):
         a, b = grid[i], grid[i + 1]
         if values[i] == 0:
             roots.append(a)
-        elif values[i + 1] != 0:
+        elif values[i + 1] == 0:
+            roots.append(b)
+        else:
             roots.append(brentq(function, a, b, xtol=1e-14, rtol=1e-13))
     return sorted(set(roots))
 
@@ -119,7 +113,9 @@ def equal_height_rbar(params, n_eta=None):
     base = dataclasses.replace(params, n_eta=n_eta)
     scale = base.g / (1.4 * base.omega0**2)
     grid = scale * np.geomspace(1e-3, 1e3, 601)
-    roots = _roots_on_grid(lambda rbar: height_difference(base, rbar=rbar), grid)
+    roots = _roots_on_grid(
+        lambda rbar: np.subtract(*fixed_point_heights(base, "rbar", rbar)[0]), grid
+    )
     if not roots:
         raise ValueError(f"no rbar with equal heights at omega1, omega2 for n_eta = {n_eta}")
     classical = scale * (1 + base.nu) ** 2
@@ -146,5 +142,7 @@ def equal_height_n_eta(params, rbar=None):
     rbar = params.rbar if rbar is None else rbar
     base = dataclasses.replace(params, rbar=rbar)
     grid = base.omega0 * np.geomspace(1e-6, 1e3, 1801)
-    roots = _roots_on_grid(lambda n_eta: height_difference(base, n_eta=n_eta), grid)
+    roots = _roots_on_grid(
+        lambda n_eta: np.subtract(*fixed_point_heights(base, "n_eta", n_eta)[0]), grid
+    )
     return np.array(roots, dtype=float)

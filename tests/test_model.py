@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 from bva_lib import PAPER, Params, accelerations, rhs
-from bva_lib.model import mass_matrix
+from bva_lib.time_domain import _scalar_rhs
 
 OTHER = Params(omega0=2.3, nu=0.17, n_x=0.07, f0=0.9, rbar=0.8, n_eta=0.4, g=9.80665)
 
@@ -82,20 +82,12 @@ def test_accelerations_match_lagrange(lagrange, params):
         np.testing.assert_allclose(a, e, rtol=1e-11, atol=1e-13)
 
 
-def test_accelerations_solve_the_mass_matrix_system():
+def test_integrators_scalar_right_hand_side_is_the_model():
+    # the fast scalar right-hand side used by simulate and steady_state
     t, y, omega = random_states(50, seed=2)
-    x_dd, eta_dd = accelerations(OTHER, t, y, omega)
-    matrix = mass_matrix(OTHER, y[2])
-    lhs = np.einsum("nij,nj->ni", matrix, np.stack([x_dd, eta_dd], axis=1))
-    p = OTHER
-    b_x = (
-        p.f0 * np.sin(omega * t)
-        - 2 * p.n_x * y[1]
-        - p.omega0**2 * y[0]
-        - p.nu * p.rbar * np.sin(y[2]) * y[3] ** 2
-    )
-    b_eta = 2 * p.n_eta * p.rbar * y[3] + p.g * np.sin(y[2])
-    np.testing.assert_allclose(lhs, np.stack([b_x, b_eta], axis=1), rtol=1e-12, atol=1e-12)
+    for k in range(50):
+        fast = _scalar_rhs(OTHER, omega[k])(t[k], y[:, k])
+        np.testing.assert_allclose(fast, rhs(t[k], y[:, k], OTHER, omega[k]), rtol=1e-13)
 
 
 def test_rhs_is_state_derivative_and_vectorised():

@@ -6,13 +6,14 @@ import math
 import numpy as np
 import pytest
 from reference import brute_force
-from scipy.integrate import cumulative_simpson
+from scipy.integrate import cumulative_simpson, solve_ivp
 
 from bva_lib import (
     PAPER,
     Params,
     energy,
     linear_amplitude,
+    linear_response,
     normal_reaction,
     power,
     required_friction,
@@ -22,6 +23,7 @@ from bva_lib import (
     steady_state_sweep,
     tangential_reaction,
 )
+from bva_lib.time_domain import _refined_extreme
 
 OMEGA2 = 1.3641441
 OTHER = Params(omega0=2.2, nu=0.08, n_x=0.05, f0=0.05 * 9.81, rbar=1.6, n_eta=0.3)
@@ -74,9 +76,30 @@ def test_sweep_marks_the_domain_exit():
 
 @pytest.mark.parametrize("omega", [0.9, 1.16, 1.3, 1.37, 1.6])
 def test_small_force_matches_linear_afc(omega):
+    # the issue's check: at 0.001 g within 0.5 %
     weak = dataclasses.replace(PAPER, f0=0.001 * 9.81)
     s = steady_state(weak, omega)
     assert s.x_amplitude == pytest.approx(linear_amplitude(weak, omega), rel=5e-3)
+    # and the limit itself: at 1e-5 g the nonlinear terms are below 1e-6 of the response
+    tiny = dataclasses.replace(PAPER, f0=1e-5 * 9.81)
+    s = steady_state(tiny, omega, tol=1e-9)
+    x_amp, eta_amp = linear_response(tiny, omega)
+    assert s.x_amplitude == pytest.approx(abs(x_amp), rel=1e-6)
+    assert s.eta_amplitude == pytest.approx(abs(eta_amp), rel=1e-6)
+
+
+def test_extremes_are_refined_across_the_period_boundary():
+    # a peak 0.3 sample before the start of the sampled period, 16 samples
+    period, n = 2 * math.pi, 16
+    t = np.linspace(0.0, period, n + 1)
+    shift = -0.3 * period / n
+
+    def signal(s):
+        return math.cos(s - shift)
+
+    values = np.array([signal(s) for s in t])
+    assert _refined_extreme(signal, t, values, +1) == pytest.approx(1.0, abs=1e-10)
+    assert _refined_extreme(signal, t, values, -1) == pytest.approx(-1.0, abs=1e-10)
 
 
 def test_steady_state_does_not_depend_on_integrator_tolerance():
@@ -147,11 +170,24 @@ def test_contact_functions_directly():
     assert np.isfinite(ratio[0]) and np.isnan(ratio[1])
 
 
+def detachment_time_by_solve_ivp(params, omega):
+    """Independent: solve_ivp with its own normal-reaction event, from rest."""
+
+    def normal(t, y, *_):
+        acc = rhs(t, y, params, omega)
+        return math.cos(y[2]) + (acc[1] * math.sin(y[2]) + params.rbar * y[3] ** 2) / params.g
+
+    normal.terminal, normal.direction = True, -1
+    run = solve_ivp(rhs, (0, 200), [0, 0, 0, 0], args=(params, omega), method="DOP853",
+                    rtol=1e-11, atol=1e-13, events=normal)  # fmt: skip
+    return run.t_events[0][0]
+
+
 def test_detachment_is_reported_not_a_friction_number():
     s = steady_state(STRONG, OMEGA2)
     assert s.detached and not s.valid and not s.converged
     assert math.isnan(s.mu_max) and math.isnan(s.x_amplitude)
-    assert s.t_event == pytest.approx(13.48, abs=0.05)
+    assert s.t_event == pytest.approx(detachment_time_by_solve_ivp(STRONG, OMEGA2), rel=1e-8)
     assert "detaches" in s.message
     run = simulate(STRONG, OMEGA2, 30.0)
     assert run.status == "detached" and not run.valid
@@ -174,11 +210,14 @@ def test_equator_is_reported():
         (dict(omega=0.0), "omega"),
         (dict(omega=-1.0), "omega"),
         (dict(omega=math.nan), "omega"),
+        (dict(omega=True), "omega"),
+        (dict(omega="1.3"), "omega"),
         (dict(t_end=0.0), "t_end"),
         (dict(t_end=math.inf), "t_end"),
         (dict(y0=(0, 0, 0)), "y0"),
         (dict(y0=(0, 0, math.nan, 0)), "y0"),
         (dict(y0=(0, 0, 2.0, 0)), "eta"),
+        (dict(y0=(20, 0, 1.2, 0)), "normal reaction"),  # the ball would not touch the cavity
         (dict(rtol=0.0), "rtol"),
     ],
 )
@@ -190,3 +229,30 @@ def test_bad_arguments(kwargs, match):
         arguments.pop("t_end")
         with pytest.raises(ValueError, match=match):
             steady_state(PAPER, **arguments)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        (dict(max_periods=0), "max_periods"),
+        (dict(max_periods=30.5), "max_periods"),
+        (dict(chunk=0), "chunk"),
+        (dict(samples=2), "samples"),
+        (dict(samples=100.5), "samples"),
+        (dict(tol=1e-7, rtol=1e-4), "tol"),  # a tolerance below the integrator's accuracy
+    ],
+)
+def test_bad_steady_state_options(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        steady_state(PAPER, 1.3, **kwargs)
+
+
+@pytest.mark.parametrize("value", [1.5, "x", 1])
+def test_bad_samples_per_period(value):
+    with pytest.raises(ValueError, match="samples_per_period"):
+        simulate(PAPER, 1.3, 10.0, samples_per_period=value)
+
+
+def test_no_friction_number_outside_the_cavity():
+    assert math.isnan(required_friction(PAPER, 2.0, 0.0, 0.1))
+    assert math.isnan(required_friction(PAPER, -3.0, 0.1, 0.0))

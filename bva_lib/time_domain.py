@@ -13,6 +13,7 @@ result says which and when, instead of returning numbers outside the model.
 """
 
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -67,8 +68,7 @@ def _events(params, omega):
         return math.pi / 2 - abs(y[2])
 
     def detach(t, y):
-        x_ddot = rhs(t, y)[1]
-        return math.cos(y[2]) + (x_ddot * math.sin(y[2]) + params.rbar * y[3] ** 2) / params.g
+        return float(normal_reaction(params, y[2], y[3], rhs(t, y)[1]))
 
     for event in (equator, detach):
         event.terminal = True
@@ -77,13 +77,20 @@ def _events(params, omega):
 
 
 def _check_positive(name, value):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a positive number, got {value!r}") from None
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a positive real number, got {value!r}")
+    value = float(value)
     if not math.isfinite(value) or value <= 0:
         raise ValueError(f"{name} must be finite and > 0, got {value!r}")
     return value
+
+
+def _check_count(name, value, minimum):
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
 
 
 def _check_state(y0):
@@ -95,6 +102,17 @@ def _check_state(y0):
     if abs(y0[2]) >= math.pi / 2:
         raise ValueError(f"y0: eta must satisfy |eta| < pi/2 rad, got {y0[2]!r}")
     return y0
+
+
+def _check_contact(params, omega, y0):
+    """The ball must press on the cavity at the start (R_N > 0), or the model does not apply."""
+    x_ddot = _scalar_rhs(params, omega)(0.0, y0)[1]
+    normal = normal_reaction(params, y0[2], y0[3], x_ddot)
+    if normal <= 0:
+        raise ValueError(
+            f"y0: the normal reaction at the start is {float(normal):.3g} m g <= 0; "
+            "the ball is not pressed on the cavity there"
+        )
 
 
 @dataclass(frozen=True)
@@ -233,11 +251,11 @@ def simulate(
     t_end = _check_positive("t_end", t_end)
     rtol, atol = _check_positive("rtol", rtol), _check_positive("atol", atol)
     y0 = _check_state(y0)
-    if int(samples_per_period) < 2:
-        raise ValueError(f"samples_per_period must be >= 2, got {samples_per_period!r}")
+    _check_contact(params, omega, y0)
+    samples_per_period = _check_count("samples_per_period", samples_per_period, 2)
     result, status, t_event = _integrate(params, omega, (0.0, t_end), y0, rtol, atol, method)
     end = t_end if t_event is None else t_event
-    count = max(2, int(math.ceil(end * omega / (2 * math.pi) * int(samples_per_period))) + 1)
+    count = max(2, int(math.ceil(end * omega / (2 * math.pi) * samples_per_period)) + 1)
     t = np.linspace(0.0, end, count)
     y = result.sol(t)
     x_ddot, eta_ddot, mu, normal, tangential = _derived(params, omega, t, y)
@@ -323,11 +341,12 @@ class SteadyState:
         return f"steady state {state} after {self.periods} periods (distance {self.distance:.1e})"
 
 
-def _distance_to_orbit(changes, window=10):
+def _distance_to_orbit(changes, window=20):
     """Distance to the periodic orbit from the last changes d_k of the Poincare samples.
 
     The contraction rho per period comes from a least-squares fit of log d_k over
-    the last ``window`` periods; the remaining distance of a geometric series is
+    the last ``window`` periods (two beats of a lightly damped mode average out
+    better over a longer window); the remaining distance of a geometric series is
     d_k rho / (1 - rho). Infinite while the changes do not decay.
     """
     d = np.maximum(np.asarray(changes[-window:], dtype=float), 1e-300)
@@ -342,11 +361,23 @@ def _distance_to_orbit(changes, window=10):
 
 
 def _refined_extreme(function, t, values, sign):
-    """Refine the extreme (sign=+1 max, -1 min) of ``function`` near its best sample."""
-    i = int(np.nanargmax(sign * values))
-    lo, hi = t[max(i - 1, 0)], t[min(i + 1, len(t) - 1)]
+    """Refine the extreme (sign=+1 max, -1 min) of a periodic ``function`` near its best sample.
+
+    ``t`` spans one period with t[-1] = t[0] + T; the bracket wraps around the ends.
+    """
+    t0, period = t[0], t[-1] - t[0]
+    n = len(t) - 1  # the last sample repeats the first phase
+    i = int(np.nanargmax(sign * values[:n]))
+    step = t[1] - t[0]
+
+    def wrapped(s):
+        return function(t0 + (s - t0) % period)
+
     best = minimize_scalar(
-        lambda s: -sign * function(s), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12}
+        lambda s: -sign * wrapped(s),
+        bounds=(t[i] - step, t[i] + step),
+        method="bounded",
+        options={"xatol": 1e-12},
     )
     return float(max(sign * values[i], -best.fun) * sign)
 
@@ -416,8 +447,13 @@ def steady_state(
     tol = _check_positive("tol", tol)
     rtol, atol = _check_positive("rtol", rtol), _check_positive("atol", atol)
     y = _check_state(y0)
+    _check_contact(params, omega, y)
+    if tol < 10 * rtol:
+        raise ValueError(f"tol = {tol!r} must be at least 10 rtol = {10 * rtol!r}")
+    max_periods = _check_count("max_periods", max_periods, 20)
+    chunk = _check_count("chunk", chunk, 2)
+    samples = _check_count("samples", samples, 16)
     period = 2 * math.pi / omega
-    chunk = max(2, int(chunk))
     history, distance, converged, periods = [], math.inf, False, 0
     while periods < max_periods and not converged:
         n = min(chunk, max_periods - periods)
@@ -434,7 +470,9 @@ def steady_state(
         scale = np.where(scale > 0, scale, 1.0)
         history.extend(np.max(np.abs(np.diff(samples_k, axis=0)) / scale, axis=1))
         distance = _distance_to_orbit(history)
-        converged = distance < tol or max(history[-chunk:]) < rtol  # below integration noise
+        # converged on the estimate, or when a whole chunk changed by far less than tol
+        # (changes at the integrator's noise floor make the fitted contraction meaningless)
+        converged = distance < tol or max(history[-chunk:]) < 1e-2 * tol
     t0 = periods * period
     t = t0 + np.linspace(0.0, period, samples + 1)
     result, status, t_event = _integrate(params, omega, (t0, t0 + period), y, rtol, atol, method)
