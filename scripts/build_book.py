@@ -23,6 +23,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -92,8 +93,7 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
     staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
     try:
         for notebook in notebooks:
-            if not quiet:
-                print(f"executing {notebook.name}", flush=True)
+            started = time.perf_counter()
             target = staging / notebook.name
             try:
                 papermill.execute_notebook(
@@ -111,6 +111,11 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
             except Exception as error:  # timeouts, dead kernels
                 raise NotebookFailed(f"notebook {notebook.name} failed: {error}") from None
             _hide_injected_parameters(target)
+            if not quiet:
+                print(
+                    f"executed {notebook.name} in {time.perf_counter() - started:.1f} s",
+                    flush=True,
+                )
         if out_dir.exists():
             shutil.rmtree(out_dir)
         staging.rename(out_dir)
