@@ -10,6 +10,7 @@ from .backbone import ball_free_frequency
 from .contact import normal_reaction, required_friction, tangential_reaction
 from .linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linear_response
 from .model import accelerations, energy, power, rhs
+from .optimal import TuningResult, tune
 from .params import PAPER, G, Params
 from .periodic import FrequencyResponse, continuation, frequency_response
 from .sliding import SlidingSimulation, SlidingSteadyState, simulate_sliding, steady_state_sliding
@@ -54,6 +55,8 @@ __all__ = [
     "frequency_response",
     "continuation",
     "ball_free_frequency",
+    "TuningResult",
+    "tune",
     "SlidingSimulation",
     "SlidingSteadyState",
     "simulate_sliding",

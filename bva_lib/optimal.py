@@ -1,0 +1,260 @@
+"""Optimum tuning of the linear model beyond the paper's equal heights.
+
+:func:`tune` returns the absorber setting (rbar, n_eta) by one of several methods:
+
+``"graphical"``
+    the paper's method (equal heights at the fixed frequencies, Figs. 2 and 3);
+``"minimax"``
+    the true H-infinity optimum with the damped carrier: the smallest largest
+    value of the linear AFC over all frequencies;
+``"h2"``
+    the smallest mean-square carrier displacement under a white-noise force,
+    computed exactly from a Lyapunov equation;
+``"den_hartog"``, ``"nishihara_asami"``, ``"ioi_ikeda"``
+    the classical closed forms of the tuned mass damper, applied through the
+    exact equivalence of the linearised ball with a tuned mass damper
+    (:func:`equivalent_tmd`): Den Hartog's equal-peaks rule, the exact H-infinity
+    solution for an undamped primary of Nishihara and Asami, and the
+    damped-primary fit of Ioi and Ikeda.
+"""
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import solve_continuous_lyapunov
+from scipy.optimize import minimize
+
+from .linear import linear_peaks
+from .tuning import equal_height_n_eta, equal_height_rbar
+
+__all__ = [
+    "TuningResult",
+    "EquivalentTMD",
+    "METHODS",
+    "tune",
+    "equivalent_tmd",
+    "from_tmd",
+    "tmd_amplitude",
+    "mean_square_response",
+    "peak_amplitude",
+]
+
+METHODS = ("graphical", "minimax", "h2", "den_hartog", "nishihara_asami", "ioi_ikeda")
+
+
+@dataclass(frozen=True)
+class TuningResult:
+    """An absorber setting and its performance on the linear model.
+
+    Attributes
+    ----------
+    rbar : float
+        R - r, m.
+    n_eta : float
+        Absorber damping, 1/s.
+    peak : float
+        Largest linear carrier amplitude over all frequencies, m.
+    method : str
+        How the setting was found.
+    mean_square : float
+        Mean-square carrier displacement per unit white-noise intensity of F0/M,
+        m^2 / (m^2 s^-3), from :func:`mean_square_response`.
+    """
+
+    rbar: float
+    n_eta: float
+    peak: float
+    method: str
+    mean_square: float
+
+
+@dataclass(frozen=True)
+class EquivalentTMD:
+    """The tuned mass damper equivalent to the linearised ball absorber.
+
+    Attributes
+    ----------
+    mass_ratio : float
+        mu = m_e / M_e = (5 nu / 7) / (1 + 2 nu / 7).
+    primary_frequency : float
+        omega_p = omega0 / sqrt(1 + 2 nu / 7), rad/s.
+    primary_damping : float
+        zeta_p = n_x / ((1 + 2 nu / 7) omega_p).
+    frequency_ratio : float
+        f = omega_abs / omega_p.
+    absorber_damping : float
+        zeta_a = n_eta / (1.4 omega_abs).
+    force_scale : float
+        The TMD is driven by f0 / (1 + 2 nu / 7) per unit primary mass.
+    """
+
+    mass_ratio: float
+    primary_frequency: float
+    primary_damping: float
+    frequency_ratio: float
+    absorber_damping: float
+    force_scale: float
+
+
+def equivalent_tmd(params):
+    """Map the linearised ball absorber exactly onto a tuned mass damper.
+
+    With q = 1.4 rbar eta (a scaled relative displacement of the ball), the linear
+    equations become those of a primary of mass M_e = M + 2m/7 and an absorber of
+    mass m_e = 5m/7, stiffness m_e g / (1.4 rbar) and damping 2 n_eta m_e / 1.4:
+    the rotational inertia of the ball moves 2/7 of its mass onto the carrier.
+    """
+    p = params
+    share = 1 + 2 * p.nu / 7
+    omega_p = p.omega0 / math.sqrt(share)
+    return EquivalentTMD(
+        mass_ratio=(5 * p.nu / 7) / share,
+        primary_frequency=omega_p,
+        primary_damping=p.n_x / (share * omega_p),
+        frequency_ratio=p.omega_abs / omega_p,
+        absorber_damping=p.n_eta / (1.4 * p.omega_abs),
+        force_scale=1 / share,
+    )
+
+
+def from_tmd(params, frequency_ratio, absorber_damping):
+    """The (rbar, n_eta) realising a TMD frequency ratio f and damping ratio zeta_a."""
+    omega_p = equivalent_tmd(params).primary_frequency
+    omega_a = frequency_ratio * omega_p
+    return params.g / (1.4 * omega_a**2), 1.4 * absorber_damping * omega_a
+
+
+def tmd_amplitude(tmd, f0, omega):
+    """Primary amplitude of a classical TMD under force f0 * force_scale per primary mass, m.
+
+    The textbook two-mass formula in the TMD's own parameters (independent of the
+    ball model), for checking the equivalence.
+    """
+    w = np.asarray(omega, dtype=float)
+    wp, mu, f = tmd.primary_frequency, tmd.mass_ratio, tmd.frequency_ratio
+    wa = f * wp
+    za, zp = tmd.absorber_damping, tmd.primary_damping
+    absorber = wa**2 - w**2 + 2j * za * wa * w
+    coupling = mu * w**2 * (wa**2 + 2j * za * wa * w)
+    denominator = (wp**2 - w**2 + 2j * zp * wp * w) * absorber - coupling
+    return np.abs(f0 * tmd.force_scale * absorber / denominator)
+
+
+def peak_amplitude(params):
+    """Largest linear carrier amplitude over all frequencies, m."""
+    return max(peak.amplitude for peak in linear_peaks(params))
+
+
+def _state_space(params):
+    """First-order form dy/dt = A y + B w of the linearised system, y = (x, eta, x', eta')."""
+    p = params
+    mass = np.array([[1 + p.nu, -p.nu * p.rbar], [1.0, -1.4 * p.rbar]])
+    damping = np.array([[2 * p.n_x, 0.0], [0.0, -2 * p.n_eta * p.rbar]])
+    stiffness = np.array([[p.omega0**2, 0.0], [0.0, -p.g]])
+    inverse = np.linalg.inv(mass)
+    a = np.zeros((4, 4))
+    a[:2, 2:] = np.eye(2)
+    a[2:, :2] = -inverse @ stiffness
+    a[2:, 2:] = -inverse @ damping
+    b = np.zeros((4, 1))
+    b[2:, 0] = inverse @ np.array([1.0, 0.0])
+    return a, b
+
+
+def mean_square_response(params):
+    """Stationary mean square of x under a white-noise force per carrier mass, unit intensity.
+
+    Solves A P + P A^T + B B^T = 0 and returns P[0, 0], which equals
+    (1 / 2 pi) times the integral of |X(omega) / f0|^2 over all real frequencies.
+    """
+    a, b = _state_space(params)
+    if np.max(np.linalg.eigvals(a).real) >= 0:
+        raise ValueError("mean_square_response needs a damped (asymptotically stable) system")
+    covariance = solve_continuous_lyapunov(a, -b @ b.T)
+    return float(covariance[0, 0])
+
+
+def _result(params, rbar, n_eta, method):
+    tuned = dataclasses.replace(params, rbar=float(rbar), n_eta=float(n_eta))
+    return TuningResult(float(rbar), float(n_eta), peak_amplitude(tuned), method,
+                        mean_square_response(tuned))  # fmt: skip
+
+
+def _optimise(params, objective, starts):
+    """Nelder-Mead in (log rbar, log n_eta) from several starts; the best end point."""
+
+    def f(v):
+        return objective(dataclasses.replace(params, rbar=math.exp(v[0]), n_eta=math.exp(v[1])))
+
+    best = None
+    for rbar, n_eta in starts:
+        x0 = np.log([rbar, n_eta])
+        result = minimize(f, x0, method="Nelder-Mead",
+                          options={"xatol": 1e-10, "fatol": 1e-14, "maxiter": 4000})  # fmt: skip
+        if best is None or result.fun < best.fun:
+            best = result
+    return np.exp(best.x)
+
+
+def _graphical(params):
+    rbar = equal_height_rbar(params, n_eta=params.n_eta)
+    roots = equal_height_n_eta(params, rbar=rbar)
+    heights = [peak_amplitude(dataclasses.replace(params, rbar=rbar, n_eta=n)) for n in roots]
+    return rbar, float(roots[int(np.argmin(heights))])
+
+
+def _closed_form(params, method):
+    tmd = equivalent_tmd(params)
+    mu, zp = tmd.mass_ratio, tmd.primary_damping
+    if method == "den_hartog":
+        f, zeta = 1 / (1 + mu), math.sqrt(3 * mu / (8 * (1 + mu)))
+    elif method == "nishihara_asami":
+        root = math.sqrt(4 + 3 * mu)
+        f = (
+            2
+            / (1 + mu)
+            * math.sqrt(
+                2
+                * (16 + 23 * mu + 9 * mu**2 + 2 * (2 + mu) * root)
+                / (3 * (64 + 80 * mu + 27 * mu**2))
+            )
+        )
+        zeta = 0.25 * math.sqrt((8 + 9 * mu - 4 * root) / (1 + mu))
+    else:  # Ioi and Ikeda's fit for a damped primary
+        f = 1 / (1 + mu) - (0.241 + 1.7 * mu - 2.6 * mu**2) * zp - (1.0 - 1.9 * mu + mu**2) * zp**2
+        zeta = (
+            math.sqrt(3 * mu / (8 * (1 + mu)))
+            + (0.13 + 0.12 * mu + 0.4 * mu**2) * zp
+            - (0.01 + 0.9 * mu + 3 * mu**2) * zp**2
+        )
+    return from_tmd(params, f, zeta)
+
+
+def tune(params, method="minimax"):
+    """Tune the absorber (rbar, n_eta) of the linear model by ``method``.
+
+    Parameters
+    ----------
+    params : Params
+        The system; ``rbar`` and ``n_eta`` are used only as the graphical method's
+        starting ``n_eta``.
+    method : str
+        One of :data:`METHODS`.
+
+    Returns
+    -------
+    TuningResult
+    """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}; got {method!r}")
+    if params.nu <= 0:
+        raise ValueError("tuning needs an absorber: Params.nu must be > 0")
+    if method == "graphical":
+        return _result(params, *_graphical(params), method)
+    if method in ("den_hartog", "nishihara_asami", "ioi_ikeda"):
+        return _result(params, *_closed_form(params, method), method)
+    starts = [_closed_form(params, "den_hartog"), _closed_form(params, "ioi_ikeda")]
+    objective = peak_amplitude if method == "minimax" else mean_square_response
+    return _result(params, *_optimise(params, objective, starts), method)
