@@ -13,6 +13,8 @@ LINTED := bva_lib tests scripts benchmarks notebooks
 
 help:
 	@echo "make book   execute every notebook and build the HTML book in _build/html"
+	@echo "make book PARAMS=my_tower.yaml   the whole book for another system,"
+	@echo "            in _build/params/my_tower/html (the default book is untouched)"
 	@echo "make test   run the whole test suite (style, library, notebooks, book build)"
 	@echo "make bench  time the nonlinear frequency response against brute force"
 	@echo "make format reformat the code with ruff"
@@ -34,7 +36,7 @@ $(PKG_STAMP): $(ENV_STAMP) pyproject.toml
 venv: $(PKG_STAMP)
 
 book: $(PKG_STAMP)
-	$(BIN)/python scripts/build_book.py
+	$(BIN)/python scripts/build_book.py $(if $(PARAMS),--params $(PARAMS))
 
 test: $(PKG_STAMP)
 	$(BIN)/ruff check $(LINTED)

@@ -13,6 +13,7 @@ parts:
     chapters:
       - file: executed/07_nonlinear_afc
       - file: executed/08_nonlinear_tuning
+      - file: executed/09_optimal_design
       - file: executed/11_sliding
   - caption: Back matter
     chapters:

@@ -17,7 +17,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["Params", "PAPER", "G"]
+__all__ = ["Params", "PAPER", "G", "FILE_KEYS", "read_params_file", "load_params"]
 
 G = 9.81
 """Gravitational acceleration used by the paper, m/s^2."""
@@ -94,3 +94,94 @@ class Params:
 PAPER = Params(omega0=1.3, nu=0.05, n_x=0.03, f0=0.03 * G, rbar=4.559, n_eta=0.18)
 """The paper's system, section V: omega0 = 1.3 rad/s, F0/M = 0.03 g, nu = 0.05,
 n_x = 0.03 1/s, and the optimum rbar = 4.559 m, n_eta = 0.18 1/s."""
+
+
+FILE_KEYS = ("omega0", "nu", "n_x", "f0", "f0_g", "rbar", "n_eta", "g")
+"""Keys of a parameter file: the fields of :class:`Params`, with the force given either as
+``f0`` (m/s^2) or as ``f0_g`` (a multiple of g)."""
+
+FORCE_KEYS = ("f0", "f0_g")
+
+
+def _describe(value):
+    """A short name of a YAML value's type, for error messages."""
+    if value is None:
+        return "an empty document"
+    return f"a {type(value).__name__}"
+
+
+def _file_value(path, key, value):
+    """A value from the YAML file; numeric text (PyYAML reads ``1e-3`` as text) becomes a float."""
+    if not isinstance(value, str):
+        return value
+    try:
+        return float(value)
+    except ValueError:
+        raise ValueError(f"{path}: {key} must be a number, got {value!r}") from None
+
+
+def read_params_file(path):
+    """Read the system fields from a YAML mapping.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A YAML file holding a mapping with keys among :data:`FILE_KEYS`.
+
+    Returns
+    -------
+    dict
+        The values by key (not yet validated as :class:`~bva_lib.Params`).
+
+    Raises
+    ------
+    ValueError
+        If the file cannot be read, is not valid YAML, is not a mapping, holds an
+        unknown key or a non-numeric string, or gives both ``f0`` and ``f0_g``.
+    """
+    import yaml
+
+    try:
+        with open(path, encoding="utf-8") as stream:
+            data = yaml.safe_load(stream)
+    except OSError as exc:
+        raise ValueError(f"cannot read parameters file {path}: {exc.strerror or exc}") from None
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{path}: invalid YAML: {exc}") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a YAML mapping of parameters, got {_describe(data)}")
+    for key in data:
+        if key not in FILE_KEYS:
+            raise ValueError(f"{path}: unknown key {key!r} (allowed: {', '.join(FILE_KEYS)})")
+    if all(key in data for key in FORCE_KEYS):
+        raise ValueError(f"{path}: give f0 or f0_g, not both")
+    return {key: _file_value(path, key, value) for key, value in data.items()}
+
+
+def force_from_g(f0_g, g):
+    """The force per carrier mass f0 = f0_g g, m/s^2, with f0_g checked."""
+    if isinstance(f0_g, bool) or not isinstance(f0_g, numbers.Real):
+        raise ValueError(f"f0_g must be a real number >= 0, got {f0_g!r}")
+    if not (math.isfinite(f0_g) and f0_g >= 0):
+        raise ValueError(f"f0_g = {f0_g!r} is out of range: need f0_g >= 0")
+    return float(f0_g) * g
+
+
+def load_params(path, base=None):
+    """The :class:`Params` of a YAML parameter file; missing keys from ``base`` (default PAPER).
+
+    Raises
+    ------
+    ValueError
+        For an unreadable or invalid file, an unknown key or a value out of range; the
+        message names the file and the problem.
+    """
+    values = read_params_file(path)
+    f0_g = values.pop("f0_g", None)
+    try:
+        params = Params(**((base or PAPER).as_dict() | values))
+        if f0_g is not None:
+            params = dataclasses.replace(params, f0=force_from_g(f0_g, params.g))
+    except ValueError as error:
+        raise ValueError(f"{path}: {error}") from None
+    return params

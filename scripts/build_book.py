@@ -15,6 +15,15 @@ Usage::
 
     python scripts/build_book.py                 # execute all, build _build/html
     python scripts/build_book.py --execute-only  # only book/executed
+    python scripts/build_book.py --params my_tower.yaml
+        # the whole book for another system: _build/params/my_tower/{executed,html}
+
+A parameter file (YAML) gives the system: omega0, nu, n_x, f0 (m/s^2) or f0_g
+(multiple of g), rbar, n_eta, g; missing keys keep the paper's values. It is
+checked before any notebook runs. Each notebook then receives the system's
+fields, its frequency ranges scaled by omega0 / 1.3 rad/s (the paper's), its
+``rbar`` and ``n_eta`` ranges scaled likewise, its forcing frequency ``omega`` set
+to the system's fixed frequency omega2, and ``design_force_g`` = f0 / g.
 """
 
 import argparse
@@ -160,13 +169,103 @@ def build_site(source_dir, html_dir, config=CONFIG):
     return html_dir / "index.html"
 
 
+SCALED_BY_OMEGA0 = ("omega_min", "omega_max", "omega_band", "band")
+
+
+def _scaled(value, factor):
+    if isinstance(value, list | tuple):
+        return [v * factor for v in value]  # a list: papermill passes lists, not tuples
+    return value * factor
+
+
+def notebook_parameters(notebook, params):
+    """The papermill parameters that rerun ``notebook`` for the system ``params``."""
+    import ast
+
+    import papermill
+
+    import bva_lib
+
+    paper = bva_lib.PAPER
+    defaults = papermill.inspect_notebook(str(notebook))
+    if "omega0" not in defaults:
+        return {}  # a notebook that does not depend on the system
+    values = {}
+    for name, spec in defaults.items():
+        default = ast.literal_eval(spec["default"]) if name not in params.as_dict() else None
+        if name in params.as_dict():
+            values[name] = getattr(params, name)
+        elif name == "design_force_g":
+            values[name] = params.f0 / params.g
+        elif name == "omega":
+            values[name] = bva_lib.fixed_point_frequencies(params)[1]
+        elif name in SCALED_BY_OMEGA0:
+            values[name] = _scaled(default, params.omega0 / paper.omega0)
+        elif name == "rbar_range":
+            values[name] = _scaled(default, params.rbar / paper.rbar)
+        elif name == "n_eta_range":
+            values[name] = _scaled(default, params.n_eta / paper.n_eta)
+    return values
+
+
+def build_for_parameters(path, target=None):
+    """Execute every notebook for the system in the YAML file ``path`` and build its own site.
+
+    The executed notebooks go to ``target/executed`` and the site to ``target/html``
+    (default ``_build/params/<file stem>``). Returns the site's index page. The default
+    book is not touched.
+    """
+    from bva_lib.params import load_params
+
+    params = load_params(path)  # raises ValueError before any notebook runs
+    target = Path(target) if target else ROOT / "_build" / "params" / Path(path).stem
+    target.mkdir(parents=True, exist_ok=True)
+    staging_source = Path(tempfile.mkdtemp(prefix=".source-", dir=target))
+    try:
+        source = staging_source / "book"
+        shutil.copytree(BOOK, source, ignore=shutil.ignore_patterns("executed", ".*"))
+        executed = target / "executed"
+        staging = Path(tempfile.mkdtemp(prefix=".executed-", dir=target))
+        try:
+            for notebook in source_notebooks():
+                execute_notebooks(
+                    staging / notebook.stem,
+                    notebooks=[notebook],
+                    parameters=notebook_parameters(notebook, params),
+                )
+            if executed.exists():
+                shutil.rmtree(executed)
+            executed.mkdir()
+            for folder in staging.iterdir():
+                for item in folder.iterdir():
+                    item.rename(executed / item.name)
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
+        shutil.copytree(executed, source / "executed")
+        return build_site(source, target / "html")
+    finally:
+        shutil.rmtree(staging_source, ignore_errors=True)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--executed", default=str(BOOK / "executed"), help="executed notebooks")
     parser.add_argument("--html", default=str(ROOT / "_build" / "html"), help="site folder")
     parser.add_argument("--timeout", type=int, default=CELL_TIMEOUT, help="seconds per cell")
     parser.add_argument("--execute-only", action="store_true", help="do not build the HTML")
+    parser.add_argument("--params", help="YAML file: build the whole book for that system")
     args = parser.parse_args(argv)
+    if args.params:
+        try:
+            index = build_for_parameters(args.params)
+        except (ValueError, OSError) as error:
+            print(f"make book: {error}; no notebook was run", file=sys.stderr)
+            return 2
+        except (NotebookFailed, RuntimeError) as error:
+            print(f"make book: {error}; nothing from this run was published", file=sys.stderr)
+            return 1
+        print(f"book for {args.params} built: {index.relative_to(ROOT)}")
+        return 0
     try:
         execute_notebooks(args.executed, timeout=args.timeout)
     except NotebookFailed as error:

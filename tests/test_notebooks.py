@@ -17,6 +17,7 @@ EXPECTED = [
     "06_contact_reaction",
     "07_nonlinear_afc",
     "08_nonlinear_tuning",
+    "09_optimal_design",
     "11_sliding",
 ]
 

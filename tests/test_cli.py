@@ -1,0 +1,200 @@
+"""The command-line tool ``bva``: JSON output of every subcommand, the YAML route, errors."""
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bva_lib import PAPER
+from bva_lib.cli import main
+from bva_lib.optimal import METHODS
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run_json(capsys, *argv):
+    """Run ``bva argv --json`` in-process; the parsed document (and exit status 0)."""
+    assert main([*argv, "--json"]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == ""
+    return json.loads(captured.out)
+
+
+def run_error(capsys, *argv):
+    """Run ``bva argv`` expecting bad input: exit status 2, one stderr line; that line."""
+    assert main(list(argv)) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.splitlines()
+    assert len(lines) == 1, captured.err
+    assert lines[0].startswith("bva: error: ")
+    return lines[0]
+
+
+def write(tmp_path, text, name="system.yaml"):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def test_tune_minimax_json(capsys):
+    document = run_json(capsys, "tune")
+    assert document["command"] == "tune"
+    assert document["params"] == PAPER.as_dict()
+    (result,) = document["results"]
+    assert set(result) == {"method", "rbar", "n_eta", "peak", "mean_square"}
+    assert result["method"] == "minimax"
+    assert result["peak"] < 1.030  # below the paper's graphical optimum, 1.0298 m
+    assert 4.4 < result["rbar"] < 4.7 and 0.1 < result["n_eta"] < 0.3
+    assert result["mean_square"] > 0
+
+
+def test_tune_all_methods_and_table(capsys):
+    document = run_json(capsys, "tune", "--method", "all")
+    results = {result["method"]: result for result in document["results"]}
+    assert list(results) == list(METHODS)
+    assert min(results.values(), key=lambda r: r["peak"])["method"] == "minimax"
+    assert min(results.values(), key=lambda r: r["mean_square"])["method"] == "h2"
+    assert main(["tune", "--method", "graphical"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("system: omega0 = 1.3 rad/s")
+    assert lines[1].split() == [
+        "method",
+        "rbar",
+        "(m)",
+        "n_eta",
+        "(1/s)",
+        "peak",
+        "(m)",
+        "mean_square",
+    ]
+    assert lines[3].split()[0] == "graphical"
+
+
+def test_simulate_json(capsys):
+    document = run_json(capsys, "simulate", "--omega", "1.3", "--t-end", "20")
+    assert document["status"] == "completed" and document["t_event"] is None
+    assert "completed" in document["message"]
+    assert 0 < document["x_max"] < 2 and 0 < document["eta_max"] < math.pi / 2
+    assert 0 < document["mu_max"] < 1 and 0 < document["normal_min"] < 1
+
+
+def test_simulate_steady_json(capsys):
+    document = run_json(capsys, "simulate", "--steady", "--omega", "1.3")
+    expected = {
+        "x_amplitude",
+        "eta_amplitude",
+        "mu_max",
+        "normal_min",
+        "detached",
+        "converged",
+        "periods",
+    }
+    assert expected <= set(document)
+    assert document["converged"] is True and document["detached"] is False
+    assert 1.0 < document["x_amplitude"] < 1.5 and 0 < document["eta_amplitude"] < 1
+    assert 0 < document["mu_max"] < 1 and document["normal_min"] > 0
+    assert document["periods"] > 0
+
+
+def test_simulate_steady_detaching_reports_null(capsys):
+    argv = ("simulate", "--steady", "--f0-g", "0.1", "--omega", "1.3641441")
+    document = run_json(capsys, *argv)
+    assert document["params"]["f0"] == pytest.approx(0.1 * 9.81)
+    assert document["detached"] is True
+    assert document["mu_max"] is None and document["x_amplitude"] is None
+    assert document["t_event"] > 0 and "detaches" in document["message"]
+
+
+def test_sweep_json(capsys):
+    document = run_json(capsys, "sweep", "--n", "5")
+    columns = ("omega", "x_amplitude", "eta_amplitude", "mu_max", "normal_min", "stable", "valid")
+    assert all(len(document[key]) == 5 for key in columns)
+    assert document["omega"][0] == pytest.approx(0.8 * PAPER.omega0)
+    assert document["omega"][-1] == pytest.approx(1.25 * PAPER.omega0)
+    assert all(document["valid"]) and all(document["stable"])
+    # the response peaks inside the band, between the two resonances
+    amplitudes = document["x_amplitude"]
+    assert max(amplitudes) == amplitudes[2] and 0 < min(amplitudes) < 1
+
+
+def test_design_json(capsys):
+    document = run_json(capsys, "design", "--mass", "2e5")
+    assert document["ball_mass"] == pytest.approx(PAPER.nu * 2e5)
+    assert document["material"] == "steel" and document["density"] == 7850
+    radius = (3 * document["ball_mass"] / (4 * math.pi * 7850)) ** (1 / 3)
+    assert document["ball_radius"] == pytest.approx(radius)
+    assert document["cavity_radius"] == pytest.approx(PAPER.rbar + radius)
+    assert document["damper_coefficient"] == pytest.approx(2 * PAPER.n_eta * 1e4)
+    assert document["in_contact"] is True and 0 < document["friction_needed"] < 1
+    assert len(document["omega_band"]) == 2
+    assert document["units"]["ball_mass"] == "kg"
+
+
+def test_design_density_and_table(capsys):
+    lead = run_json(capsys, "design", "--mass", "2e5", "--material", "lead")
+    custom = run_json(capsys, "design", "--mass", "2e5", "--density", "11340")
+    assert lead["ball_radius"] == pytest.approx(custom["ball_radius"])
+    assert main(["design", "--mass", "2e5"]) == 0
+    table = capsys.readouterr().out
+    assert "ball_mass           10000         kg" in table
+
+
+def test_yaml_file_changes_the_system(capsys, tmp_path):
+    default = run_json(capsys, "tune")["results"][0]
+    document = run_json(capsys, "tune", "--params", write(tmp_path, "nu: 0.1\n"))
+    assert document["params"] == PAPER.as_dict() | {"nu": 0.1}
+    assert document["results"][0]["rbar"] > default["rbar"] + 0.1
+
+
+def test_options_override_yaml(capsys, tmp_path):
+    path = write(tmp_path, "nu: 0.1\nf0_g: 0.05\nn_x: 2.5e-2\n")
+    from_file = run_json(capsys, "design", "--mass", "1e3", "--params", path)["params"]
+    assert from_file["nu"] == 0.1 and from_file["n_x"] == 0.025
+    assert from_file["f0"] == pytest.approx(0.05 * 9.81)
+    document = run_json(
+        capsys, "design", "--mass", "1e3", "--params", path, "--nu", "0.07", "--f0", "0.2"
+    )
+    assert document["params"]["nu"] == 0.07 and document["params"]["f0"] == 0.2
+    assert document["params"]["n_x"] == 0.025
+    assert document["ball_mass"] == pytest.approx(70.0)
+
+
+@pytest.mark.parametrize(
+    ("argv", "yaml_text", "named"),
+    [
+        (["tune", "--nu", "-1"], None, "nu"),
+        (["simulate", "--omega", "0", "--t-end", "20"], None, "--omega"),
+        (["tune", "--params", "{file}"], "nu: 0.1\ncolour: red\n", "'colour'"),
+        (["tune", "--params", "{file}"], "- nu\n- 0.1\n", "mapping"),
+        (["tune", "--params", "{file}"], "nu: [0.1\n", "invalid YAML"),
+        (["tune", "--params", "{file}"], "nu: fifty\n", "nu"),
+        (["tune", "--params", "{missing}"], None, "missing.yaml"),
+        (["tune", "--f0", "1", "--f0-g", "0.1"], None, "--f0"),
+        (["tune", "--method", "best"], None, "--method"),
+        (["sweep", "--omega-min", "1.5", "--omega-max", "1.0"], None, "--omega-min"),
+        (["simulate", "--omega", "1.3"], None, "--t-end"),
+        (["design", "--mass", "-5"], None, "--mass"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, yaml_text, named):
+    file = write(tmp_path, yaml_text) if yaml_text is not None else None
+    missing = str(tmp_path / "missing.yaml")
+    argv = [arg.format(file=file, missing=missing) for arg in argv]
+    assert named in run_error(capsys, *argv)
+
+
+def test_module_entry_point():
+    result = subprocess.run(
+        [sys.executable, "-m", "bva_lib", "tune", "--json"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr
+    assert json.loads(result.stdout)["results"][0]["method"] == "minimax"

@@ -1,0 +1,70 @@
+"""The whole book rerun for another structure: make book PARAMS=file.yaml."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+MAST = ROOT / "examples" / "steel_mast.yaml"
+
+
+def default_book_state():
+    """Modification times of the default book's generated files (if they exist)."""
+    folders = [ROOT / "book" / "executed", ROOT / "_build" / "html"]
+    return {p: p.stat().st_mtime_ns for folder in folders if folder.exists()
+            for p in folder.rglob("*") if p.is_file()}  # fmt: skip
+
+
+BEFORE = default_book_state()  # taken at collection, before any parameter build
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("omega0: 2.0\nheight: 300\n", "unknown key 'height'"),
+        ("omega0: -2.0\n", "Params.omega0"),
+        ("- 1\n- 2\n", "expected a YAML mapping"),
+        ("f0: 0.1\nf0_g: 0.01\n", "not both"),
+    ],
+)
+def test_bad_parameter_file_stops_before_any_notebook(tmp_path, text, message):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "build_book.py"), "--params", str(bad)],
+        capture_output=True, text=True, cwd=ROOT,
+    )  # fmt: skip
+    assert run.returncode == 2
+    assert message in run.stderr and "no notebook was run" in run.stderr
+    assert "executed" not in run.stdout
+    assert not (ROOT / "_build" / "params" / "bad").exists()
+
+
+@pytest.fixture(scope="module")
+def mast_site(tmp_path_factory, build_book):
+    target = tmp_path_factory.mktemp("mast")
+    index = build_book.build_for_parameters(MAST, target=target)
+    return index.parent
+
+
+def test_a_second_complete_site_with_its_own_numbers(mast_site, built_site):
+    for page in sorted((built_site / "executed").glob("*.html")):
+        mine = mast_site / "executed" / page.name
+        assert mine.is_file(), f"{page.name} missing from the second site"
+        assert re.findall(r"<img", mine.read_text()), f"{page.name} has no figure"
+    default = (built_site / "executed" / "02_linear_afc.html").read_text()
+    mast = (mast_site / "executed" / "02_linear_afc.html").read_text()
+    # the carrier without absorber: f0 / (2 n_x sqrt(omega0^2 - n_x^2))
+    assert "3.774082" in default and "3.774082" not in mast
+    assert "2.452623" in mast  # 0.02 g / (2 * 0.02 * sqrt(4 - 0.0004)) for the mast
+    # notebooks that do not depend on the system are the same
+    model = (mast_site / "executed" / "01_model.html").read_text()
+    assert "0.7786" in model
+
+
+def test_the_default_book_is_untouched_by_a_parameter_build(mast_site):
+    assert (mast_site / "index.html").is_file()
+    assert default_book_state() == BEFORE

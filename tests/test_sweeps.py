@@ -1,0 +1,53 @@
+"""Design maps: the same numbers serially, on local processes and on a local dask cluster."""
+
+import dataclasses
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+from bva_lib import PAPER
+from bva_lib.nonlinear_tuning import nonlinear_peak
+from bva_lib.optimal import tune
+from bva_lib.sweeps import design_map
+
+GRID = dict(nu=[0.03, 0.05], detuning=[0.95, 1.05], force_g=[0.01, 0.03])
+
+
+@pytest.fixture(scope="module")
+def serial():
+    with ThreadPoolExecutor(max_workers=1) as one:
+        return design_map(PAPER, **GRID, n_omega=31, executor=one)
+
+
+def test_map_points_are_the_nonlinear_peaks(serial):
+    # one point recomputed directly
+    best = tune(dataclasses.replace(PAPER, nu=0.05), "minimax")
+    actual = dataclasses.replace(PAPER, nu=0.05, omega0=1.3 * 1.05, f0=0.03 * 9.81,
+                                 rbar=best.rbar, n_eta=best.n_eta)  # fmt: skip
+    band = (0.8 * actual.omega0, 1.25 * actual.omega0)
+    assert serial.peak[1, 1, 1] == pytest.approx(nonlinear_peak(actual, band, 31)[0], rel=1e-12)
+    assert serial.peak.shape == (2, 2, 2) and np.all(serial.reduction > 1)
+    np.testing.assert_allclose(serial.rbar, [t.rbar for t in (tune(dataclasses.replace(
+        PAPER, nu=m), "minimax") for m in GRID["nu"])], rtol=1e-12)  # fmt: skip
+
+
+def test_local_processes_give_the_same_map(serial):
+    pooled = design_map(PAPER, **GRID, n_omega=31)  # default: a local process pool
+    np.testing.assert_array_equal(pooled.peak, serial.peak)
+
+
+def test_a_local_dask_cluster_gives_the_same_map(serial):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:  # fmt: skip
+        with distributed.Client(cluster) as client:
+            mapped = design_map(PAPER, **GRID, n_omega=31, executor=client)
+            via_executor = design_map(PAPER, **GRID, n_omega=31, executor=client.get_executor())
+    np.testing.assert_array_equal(mapped.peak, serial.peak)
+    np.testing.assert_array_equal(via_executor.peak, serial.peak)
+
+
+def test_bad_grid():
+    with pytest.raises(ValueError, match="nu > 0"):
+        design_map(PAPER, nu=[0.0], detuning=[1.0], force_g=[0.01])
