@@ -5,7 +5,10 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from bva_lib import rhs
+from bva_lib import Params, rhs
+
+OTHER = Params(omega0=2.2, nu=0.08, n_x=0.05, f0=0.05 * 9.81, rbar=1.6, n_eta=0.3)
+"""A second system, unlike the paper's, for the checks by independent routes."""
 
 
 def brute_force(params, omega, periods, samples=4000, y0=(0, 0, 0, 0)):

@@ -5,12 +5,11 @@ import math
 
 import numpy as np
 import pytest
-from reference import brute_force
+from reference import OTHER, brute_force
 from scipy.integrate import solve_ivp
 
 from bva_lib import (
     PAPER,
-    Params,
     ball_free_frequency,
     frequency_response,
     linear_amplitude,
@@ -20,7 +19,6 @@ from bva_lib import (
 from bva_lib.backbone import ball_amplitude_at_frequency
 from bva_lib.periodic import HarmonicBalance, continuation
 
-OTHER = Params(omega0=2.2, nu=0.08, n_x=0.05, f0=0.05 * 9.81, rbar=1.6, n_eta=0.3)
 # a lightly damped absorber whose response folds over near omega = 1.11 rad/s
 FOLDING = dataclasses.replace(PAPER, n_eta=0.03, f0=0.02 * 9.81)
 

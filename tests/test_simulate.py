@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from reference import brute_force
+from reference import OTHER, brute_force
 from scipy.integrate import cumulative_simpson, solve_ivp
 
 from bva_lib import (
@@ -26,7 +26,6 @@ from bva_lib import (
 from bva_lib.time_domain import _refined_extreme
 
 OMEGA2 = 1.3641441
-OTHER = Params(omega0=2.2, nu=0.08, n_x=0.05, f0=0.05 * 9.81, rbar=1.6, n_eta=0.3)
 STRONG = dataclasses.replace(PAPER, f0=0.1 * 9.81)  # the ball detaches (notebook 06)
 
 

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from reference import OTHER
 from scipy.integrate import simpson
 
 from bva_lib import PAPER, Params, steady_state
@@ -16,7 +17,6 @@ from bva_lib.sliding import (
 )
 
 OMEGA2 = 1.3641441
-OTHER = Params(omega0=2.2, nu=0.08, n_x=0.05, f0=0.05 * 9.81, rbar=1.6, n_eta=0.3)
 
 
 @pytest.mark.parametrize(("params", "omega"), [(PAPER, OMEGA2), (PAPER, 1.2), (OTHER, 2.1)])
