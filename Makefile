@@ -8,14 +8,18 @@ BIN := $(VENV)/bin
 ENV_STAMP := $(VENV)/.environment-installed
 PKG_STAMP := $(VENV)/.bva_lib-installed
 LINTED := bva_lib tests scripts benchmarks notebooks
+EXPLORE_PORT ?= 8866
 
-.PHONY: book test bench format venv clean help
+.PHONY: book test bench explore lab browser format venv clean help
 
 help:
 	@echo "make book   execute every notebook and build the HTML book in _build/html"
 	@echo "make book PARAMS=my_tower.yaml   the whole book for another system,"
 	@echo "            in _build/params/my_tower/html (the default book is untouched)"
-	@echo "make test   run the whole test suite (style, library, notebooks, book build)"
+	@echo "make test   run the whole test suite (style, library, notebooks, book build,"
+	@echo "            every page in headless Chromium, installed by apt-get when missing)"
+	@echo "make explore  serve the parameter explorer (Voila) on http://localhost:$(EXPLORE_PORT)/"
+	@echo "make lab    JupyterLab on the notebooks, with the project's environment"
 	@echo "make bench  time the nonlinear frequency response against brute force"
 	@echo "make format reformat the code with ruff"
 	@echo "make clean  remove generated files (the venv stays)"
@@ -38,10 +42,20 @@ venv: $(PKG_STAMP)
 book: $(PKG_STAMP)
 	$(BIN)/python scripts/build_book.py $(if $(PARAMS),--params $(PARAMS))
 
-test: $(PKG_STAMP)
+browser:
+	@bash scripts/install_chromium.sh
+
+test: $(PKG_STAMP) browser
 	$(BIN)/ruff check $(LINTED)
 	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/python -m pytest
+
+explore: $(PKG_STAMP)
+	@$(BIN)/python scripts/explore.py --port $(EXPLORE_PORT)
+
+lab: $(PKG_STAMP)
+	$(BIN)/jupyter lab --no-browser --ServerApp.ip=127.0.0.1 --ServerApp.allow_root=True \
+		--ServerApp.root_dir=notebooks
 
 bench: $(PKG_STAMP)
 	$(BIN)/python benchmarks/bench_frequency_response.py

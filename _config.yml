@@ -15,6 +15,7 @@ parse:
     - dollarmath
     - colon_fence
     - deflist
+    - html_admonition
 
 bibtex_bibfiles:
   - references.bib
@@ -30,6 +31,8 @@ launch_buttons:
   thebe: false
 
 sphinx:
+  local_extensions:
+    book_assets: book/_ext
   config:
     html_context:
       default_mode: light
@@ -42,3 +45,16 @@ sphinx:
     nb_merge_streams: true
     nb_render_markdown_format: myst
     suppress_warnings: ["mystnb.unknown_mime_type"]
+    # Offline: MathJax, RequireJS and the widget manager are served from the site
+    # itself, vendored from npm by scripts/vendor_assets.py into book/_assets.
+    html_static_path: ["_assets", "_js"]
+    mathjax_path: "vendor/mathjax/tex-mml-chtml.js"
+    nb_ipywidgets_js:
+      "vendor/requirejs/require.js": {}
+      "widgets-config.js": {}
+      "vendor/npm/@jupyter-widgets/html-manager/dist/embed-amd.js": {}
+    # An undefined TeX macro is an error (shown, and caught by the browser tests),
+    # not silently printed in red.
+    mathjax3_config:
+      tex:
+        packages: {"[-]": ["noundefined"]}

@@ -9,12 +9,16 @@ parts:
       - file: executed/04_friction_time
       - file: executed/05_friction_frequency
       - file: executed/06_contact_reaction
+      - file: results
   - caption: Beyond the paper
     chapters:
       - file: executed/07_nonlinear_afc
       - file: executed/08_nonlinear_tuning
       - file: executed/09_optimal_design
       - file: executed/11_sliding
+  - caption: Explore
+    chapters:
+      - file: executed/10_explorer
   - caption: Back matter
     chapters:
       - file: references

@@ -8,7 +8,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PaperValue", "PAPER_VALUES", "Comparison", "compare", "comparison_table"]
+__all__ = [
+    "PaperValue",
+    "PAPER_VALUES",
+    "Comparison",
+    "compare",
+    "comparison_table",
+    "glue_comparisons",
+]
 
 
 @dataclass(frozen=True)
@@ -104,3 +111,20 @@ def comparison_table(comparisons):
             f"| {c.relative_difference:+.2e} | {'yes' if c.agrees else '**no**'} |"
         )
     return "\n".join(lines)
+
+
+def glue_comparisons(comparisons, prefix="paper"):
+    """Glue comparisons (not displayed) for the book's page of results, ``book/results.md``.
+
+    For each comparison of the paper's value ``key`` three values are glued:
+    ``{prefix}_{key}`` (ours, float), ``{prefix}_{key}_diff`` (relative difference,
+    float) and ``{prefix}_{key}_agrees`` ("yes" or "no" at the printed precision).
+    Needs a notebook run by the book (myst_nb's ``glue``).
+    """
+    from myst_nb import glue
+
+    for c in comparisons:
+        name = f"{prefix}_{c.paper.key}"
+        glue(name, c.ours, display=False)
+        glue(f"{name}_diff", c.relative_difference, display=False)
+        glue(f"{name}_agrees", "yes" if c.agrees else "no", display=False)

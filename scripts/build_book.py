@@ -27,6 +27,7 @@ to the system's fixed frequency omega2, and ``design_force_g`` = f0 / g.
 """
 
 import argparse
+import importlib.util
 import json
 import shutil
 import subprocess
@@ -40,6 +41,16 @@ NOTEBOOKS = ROOT / "notebooks"
 BOOK = ROOT / "book"
 CONFIG = ROOT / "_config.yml"
 CELL_TIMEOUT = 600  # seconds per cell
+
+
+def _vendor_assets():
+    """scripts/vendor_assets.py as a module (this script is also loaded by path)."""
+    spec = importlib.util.spec_from_file_location(
+        "vendor_assets", ROOT / "scripts" / "vendor_assets.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 class NotebookFailed(RuntimeError):
@@ -137,8 +148,11 @@ def build_site(source_dir, html_dir, config=CONFIG):
     """Build the book in ``source_dir`` (with ``_toc.yml``) into ``html_dir``, warnings as errors.
 
     The HTML is built in a staging folder and replaces ``html_dir`` only on success.
+    MathJax, RequireJS and the widget manager are first vendored into
+    ``source_dir/_assets`` (scripts/vendor_assets.py), so the site needs no network.
     """
     source_dir, html_dir = Path(source_dir), Path(html_dir)
+    _vendor_assets().vendor(source_dir)
     html_dir.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".html-", dir=html_dir.parent))
     try:
@@ -261,7 +275,7 @@ def main(argv=None):
         except (ValueError, OSError) as error:
             print(f"make book: {error}; no notebook was run", file=sys.stderr)
             return 2
-        except (NotebookFailed, RuntimeError) as error:
+        except (NotebookFailed, RuntimeError) as error:  # RuntimeError: build or vendoring
             print(f"make book: {error}; nothing from this run was published", file=sys.stderr)
             return 1
         print(f"book for {args.params} built: {index.relative_to(ROOT)}")

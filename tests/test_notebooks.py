@@ -18,8 +18,10 @@ EXPECTED = [
     "07_nonlinear_afc",
     "08_nonlinear_tuning",
     "09_optimal_design",
+    "10_explorer",
     "11_sliding",
 ]
+WIDGET_PAGES = ["10_explorer"]  # figures are widget images, checked in test_browser.py
 
 
 def load(path):
@@ -118,6 +120,9 @@ def test_built_book_has_every_page_with_figures(built_site):
     assert "ball vibration absorber" in intro.lower()
     for name in EXPECTED:
         page = (built_site / "executed" / f"{name}.html").read_text()
+        if name in WIDGET_PAGES:
+            assert "application/vnd.jupyter.widget-state+json" in page, name
+            continue
         images = re.findall(r'<img[^>]+src="([^"]+)"', page)
         assert images, f"{name}.html shows no figure"
         for src in images:
@@ -150,3 +155,43 @@ def test_paper_figures_are_numbered_captions(built_site, paper_figure, name):
     assert any(
         f"paper's Fig. {paper_figure}" in t or f"paper's Figs. {paper_figure}" in t for t in texts
     ), texts
+
+
+def _glued(notebook, key):
+    """The value glued as ``key`` in an executed notebook (text/plain, evaluated)."""
+    import ast
+
+    for cell in load(notebook)["cells"]:
+        for output in cell.get("outputs", []):
+            if output.get("metadata", {}).get("scrapbook", {}).get("name") == key:
+                return ast.literal_eval(output["data"]["text/plain"])
+    raise KeyError(key)
+
+
+def test_results_page_lists_every_paper_value_with_glued_numbers(built_site, executed_notebooks):
+    from bva_lib.paper import PAPER_VALUES
+
+    source = (ROOT / "book" / "results.md").read_text()
+    rows = re.findall(r"^\|(.+)\|$", source, flags=re.M)[2:]
+    page = re.sub(r"<[^>]+>", "", (built_site / "results.html").read_text())
+    for key, value in PAPER_VALUES.items():
+        row = next((r for r in rows if f"::paper_{key}:" in r), None)
+        assert row, f"paper value {key} is missing from book/results.md"
+        cells = [c.strip() for c in row.split("|")]
+        assert cells[2] == f"{value.value} {value.unit}".strip(), (key, cells[2])
+    pasted = re.findall(r"executed/(\w+)\.ipynb::((?:paper|nonlinear)_\w+?):([.+\w]+)`", source)
+    ours = [(doc, name, fmt) for doc, name, fmt in pasted if not name.endswith("_diff")]
+    assert len(ours) == len(rows) == len(PAPER_VALUES) + 2
+    for doc, name, fmt in ours:
+        value = _glued(executed_notebooks[doc], name)
+        key = name.split("_", 1)[1]
+        diff = _glued(executed_notebooks[doc], f"{name}_diff")
+        assert diff == pytest.approx((value - PAPER_VALUES[key].value) / PAPER_VALUES[key].value)
+        agrees = _glued(executed_notebooks[doc], f"{name}_agrees")
+        assert agrees == (
+            "yes"
+            if abs(value - PAPER_VALUES[key].value)
+            <= 0.5 * 10.0 ** (-PAPER_VALUES[key].decimals) * (1 + 1e-9)
+            else "no"
+        )
+        assert format(value, fmt) in page and format(diff, "+.2e") in page, (doc, name)

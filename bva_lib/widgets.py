@@ -1,0 +1,382 @@
+"""The parameter explorer: ipywidgets sliders over the system, live AFC and friction views.
+
+:class:`Explorer` holds one slider per field of :class:`~bva_lib.params.Params`
+(except ``g``), a reset-to-start button, a tune button (any method of
+:func:`bva_lib.tune`) and three views:
+
+* the linear AFC of the carrier with and without the absorber, redrawn on every
+  change (a direct solve on a dense grid and the exact maxima: a few tens of
+  milliseconds, most of it drawing);
+* the nonlinear steady-state amplitude (:func:`bva_lib.frequency_response`, harmonic
+  balance) beside the linear one;
+* the friction coefficient mu(omega) needed for pure rolling in those steady states.
+
+The two nonlinear views take from a tenth of a second to a few seconds; while they
+compute, :attr:`Explorer.status` says so. The figures are PNG images in
+``ipywidgets.Image`` widgets, so a notebook saved with its widget state shows them
+without a kernel (the static book), and the same code runs in JupyterLab and Voila.
+
+Example
+-------
+>>> from bva_lib.widgets import Explorer
+>>> explorer = Explorer()
+>>> explorer.widget  # doctest: +SKIP
+"""
+
+import dataclasses
+import io
+import math
+import time
+
+import ipywidgets as widgets
+import matplotlib as mpl
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from .linear import linear_amplitude, linear_peaks
+from .optimal import METHODS, tune
+from .params import PAPER, Params
+from .periodic import frequency_response
+from .plots import BOOK_STYLE, COLORS
+
+__all__ = ["Explorer", "SLIDERS", "slider_range"]
+
+# Slider for each Params field: label, unit, number format, and the range as
+# (factor of the start value for the lower end, factor for the upper end, least upper end).
+SLIDERS = {
+    "nu": ("ν = m/M", "", ".3f", (0.0, 4.0, 0.2)),
+    "omega0": ("ω₀", "rad/s", ".3f", (0.25, 2.5, 0.0)),
+    "n_x": ("n_x", "1/s", ".3f", (0.0, 4.0, 0.2)),
+    "f0": ("F̄₀ = F₀/M", "m/s²", ".4f", (0.0, 3.0, 0.1 * 9.81)),
+    "rbar": ("R̄ = R − r", "m", ".3f", (0.1, 3.0, 0.0)),
+    "n_eta": ("n_η", "1/s", ".3f", (0.0, 4.0, 1.0)),
+}
+
+N_STEPS = 400  # slider steps over its range
+
+
+def slider_range(name, start):
+    """The (min, max, step) of the slider for ``name`` around the start value ``start``.
+
+    The range always holds ``start``; fields that must stay positive (``omega0``,
+    ``rbar``) have a positive lower end.
+    """
+    low_factor, high_factor, least_high = SLIDERS[name][3]
+    high = max(high_factor * start, least_high)
+    low = low_factor * start
+    return low, high, (high - low) / N_STEPS
+
+
+def _png(figure):
+    buffer = io.BytesIO()
+    FigureCanvasAgg(figure).print_png(buffer)
+    return buffer.getvalue()
+
+
+def _figure(nrows=1, height=3.6):
+    with mpl.rc_context(BOOK_STYLE):
+        figure = Figure(figsize=(7.0, height), dpi=96, layout="constrained")
+        axes = figure.subplots(nrows, 1, sharex=True, squeeze=False)[:, 0]
+    return figure, axes
+
+
+def _band(params, widen=(0.6, 1.45)):
+    """A frequency band around both resonances, rad/s."""
+    low = min(params.omega0, params.omega_abs) * widen[0]
+    high = max(params.omega0, params.omega_abs) * widen[1]
+    return low, high
+
+
+class Explorer:
+    """Sliders over a system and its linear AFC, nonlinear response and mu(omega).
+
+    Parameters
+    ----------
+    params : Params
+        The start (and reset) values; default the paper's system.
+    n_linear : int
+        Frequencies of the linear AFC grid.
+    n_nonlinear : int
+        Frequencies of the nonlinear views.
+    auto_nonlinear : bool
+        Recompute the nonlinear views after every change (else on the button).
+
+    Attributes
+    ----------
+    sliders : dict of str to ipywidgets.FloatSlider
+        One per field: ``nu``, ``omega0``, ``n_x``, ``f0``, ``rbar``, ``n_eta``.
+    results : dict
+        The numbers shown, updated with the views: ``peak``, ``peak_omega``,
+        ``bare_peak``, ``reduction`` (linear, m, rad/s, -), ``omega_abs`` (rad/s), and after
+        the nonlinear views ``nonlinear_peak`` (m), ``mu_max`` (-), ``nonlinear_valid``
+        (bool: the whole band stays in the model's domain).
+    timings : dict
+        Seconds taken by the last ``linear`` and ``nonlinear`` update.
+    widget : ipywidgets.Box
+        The whole explorer, for display.
+    """
+
+    def __init__(self, params=PAPER, *, n_linear=600, n_nonlinear=49, auto_nonlinear=True):
+        if not isinstance(params, Params):
+            raise TypeError(f"params must be a bva_lib.Params, got {type(params).__name__}")
+        if n_linear < 10 or n_nonlinear < 5:
+            raise ValueError("n_linear must be >= 10 and n_nonlinear >= 5")
+        self.start = params
+        self.n_linear, self.n_nonlinear = int(n_linear), int(n_nonlinear)
+        self.results, self.timings = {}, {}
+        self._holding = False
+        self.sliders = {}
+        for name, (label, unit, fmt, _) in SLIDERS.items():
+            low, high, step = slider_range(name, getattr(params, name))
+            self.sliders[name] = widgets.FloatSlider(
+                value=getattr(params, name),
+                min=low,
+                max=high,
+                step=step,
+                description=f"{label} ({unit})" if unit else label,
+                readout_format=fmt,
+                continuous_update=False,
+                style={"description_width": "9em"},
+                layout=widgets.Layout(width="32em"),
+            )
+            self.sliders[name].observe(self._changed, names="value")
+        self.reset_button = widgets.Button(
+            description="Reset", icon="undo", tooltip="back to the start values"
+        )
+        self.method = widgets.Dropdown(
+            options=METHODS,
+            value="graphical",
+            description="method",
+            layout=widgets.Layout(width="16em"),
+        )
+        self.tune_button = widgets.Button(
+            description="Tune", icon="sliders", tooltip="set rbar and n_eta by the chosen method"
+        )
+        self.auto_nonlinear = widgets.Checkbox(
+            value=auto_nonlinear,
+            indent=False,
+            description="update nonlinear views on every change",
+        )
+        self.compute_button = widgets.Button(
+            description="Compute nonlinear", icon="refresh", layout=widgets.Layout(width="auto")
+        )
+        self.reset_button.on_click(self.reset)
+        self.tune_button.on_click(self.tune)
+        self.compute_button.on_click(lambda _: self.update_nonlinear())
+        self.status = widgets.HTML()
+        self.summary = widgets.HTML()
+        self.linear_image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%"))
+        self.nonlinear_image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%"))
+        controls = widgets.VBox(
+            [
+                *self.sliders.values(),
+                widgets.HBox([self.reset_button, self.method, self.tune_button]),
+                widgets.HBox([self.compute_button, self.auto_nonlinear]),
+                self.status,
+                self.summary,
+            ]
+        )
+        views = widgets.VBox([self.linear_image, self.nonlinear_image])
+        self.widget = widgets.HBox([controls, views], layout=widgets.Layout(flex_flow="row wrap"))
+        self.update()
+
+    def _ipython_display_(self):
+        from IPython.display import display
+
+        display(self.widget)
+
+    @property
+    def params(self):
+        """The system the sliders describe now (``g`` from the start values)."""
+        values = {name: slider.value for name, slider in self.sliders.items()}
+        return Params(**values, g=self.start.g)
+
+    def set_params(self, **values):
+        """Move several sliders at once, then update the views once.
+
+        Raises
+        ------
+        ValueError
+            For an unknown field or a value outside that slider's range.
+        """
+        for name, value in values.items():
+            if name not in self.sliders:
+                raise ValueError(f"unknown parameter {name!r}; sliders: {', '.join(self.sliders)}")
+            slider = self.sliders[name]
+            if not slider.min <= value <= slider.max:
+                raise ValueError(
+                    f"{name} = {value!r} is outside the slider's range "
+                    f"[{slider.min:g}, {slider.max:g}]"
+                )
+        self._holding = True
+        try:
+            for name, value in values.items():
+                self.sliders[name].value = value
+        finally:
+            self._holding = False
+        self.update()
+
+    def reset(self, _button=None):
+        """Every slider back to the start values (the paper's by default)."""
+        self.set_params(**{name: getattr(self.start, name) for name in self.sliders})
+
+    def tune(self, _button=None):
+        """Set ``rbar`` and ``n_eta`` by the method chosen in the dropdown."""
+        try:
+            result = tune(self.params, self.method.value)
+            rbar = min(max(result.rbar, self.sliders["rbar"].min), self.sliders["rbar"].max)
+            n_eta = min(max(result.n_eta, self.sliders["n_eta"].min), self.sliders["n_eta"].max)
+        except ValueError as error:
+            self._say(f"cannot tune: {error}", error=True)
+            return
+        self.set_params(rbar=rbar, n_eta=n_eta)
+        if (rbar, n_eta) != (result.rbar, result.n_eta):
+            self._say(f"the {result.method} optimum lies outside the slider range", error=True)
+
+    def _changed(self, _change):
+        if not self._holding:
+            self.update()
+
+    def update(self):
+        """Redraw the linear view, then the nonlinear ones if they update automatically."""
+        self.update_linear()
+        if self.auto_nonlinear.value:
+            self.update_nonlinear()
+        else:
+            self.results = {k: v for k, v in self.results.items() if not k.startswith("nonlinear")}
+            self.results.pop("mu_max", None)
+            self._say("nonlinear views out of date: press “Compute nonlinear”")
+            self._show_summary()
+
+    def _say(self, text, error=False):
+        color = COLORS["bare"] if error else "inherit"
+        self.status.value = f'<span style="color:{color}">{text}</span>'
+
+    def update_linear(self):
+        """Linear AFC with and without the absorber, and its numbers (a few tens of ms)."""
+        started = time.perf_counter()
+        params = self.params
+        bare = dataclasses.replace(params, nu=0.0)
+        omega = np.linspace(*_band(params), self.n_linear)
+        peaks = linear_peaks(params)
+        top = max(peaks, key=lambda peak: peak.amplitude)
+        bare_top = max(linear_peaks(bare), key=lambda peak: peak.amplitude)
+        self.results.update(
+            peak=top.amplitude,
+            peak_omega=top.omega,
+            bare_peak=bare_top.amplitude,
+            reduction=bare_top.amplitude / top.amplitude,
+            omega_abs=params.omega_abs,
+        )
+        figure, (ax,) = _figure()
+        ax.plot(
+            omega, linear_amplitude(params, omega), color=COLORS["absorber"], label="with absorber"
+        )
+        ax.plot(
+            omega,
+            linear_amplitude(bare, omega),
+            color=COLORS["bare"],
+            linestyle="--",
+            label="without absorber (ν = 0)",
+        )
+        ax.plot(
+            [top.omega],
+            [top.amplitude],
+            "o",
+            color=COLORS["absorber"],
+            label=f"largest maximum {top.amplitude:.4g} m",
+        )
+        ax.set_ylim(0, 1.25 * max(top.amplitude, min(bare_top.amplitude, 4 * top.amplitude)))
+        ax.set_xlabel("forcing frequency ω (rad/s)")
+        ax.set_ylabel("carrier amplitude A (m)")
+        ax.set_title("Linear AFC (the paper's Figs. 4 and 5)")
+        ax.legend(loc="upper right", fontsize=9)
+        self.linear_image.value = _png(figure)
+        self.timings["linear"] = time.perf_counter() - started
+        self._show_summary()
+
+    def update_nonlinear(self):
+        """Nonlinear steady-state amplitude and mu(omega) over the band (seconds at most)."""
+        self._say("⏳ computing the nonlinear response…")
+        self.compute_button.disabled = True
+        started = time.perf_counter()
+        try:
+            params = self.params
+            omega = np.linspace(*_band(params, (0.8, 1.25)), self.n_nonlinear)
+            response = frequency_response(params, omega)
+        except (ValueError, ArithmeticError, RuntimeError) as error:
+            self._say(f"nonlinear response failed: {error}", error=True)
+            return
+        finally:
+            self.compute_button.disabled = False
+        valid = response.valid
+        x_amp = np.where(valid, response.x_amplitude, np.nan)
+        mu = np.where(valid, response.mu_max, np.nan)
+        self.results.update(
+            nonlinear_peak=float(np.nanmax(x_amp)) if valid.any() else math.nan,
+            mu_max=float(np.nanmax(mu)) if valid.any() else math.nan,
+            nonlinear_valid=bool(valid.all()),
+        )
+        figure, (ax_x, ax_mu) = _figure(2, 5.2)
+        ax_x.plot(
+            omega,
+            linear_amplitude(params, omega),
+            color=COLORS["absorber"],
+            linestyle=":",
+            label="linear",
+        )
+        ax_x.plot(
+            omega,
+            x_amp,
+            "o-",
+            markersize=3,
+            color=COLORS["nonlinear"],
+            label="nonlinear steady state",
+        )
+        ax_mu.plot(
+            omega, mu, "o-", markersize=3, color=COLORS["omega2"], label="needed for pure rolling"
+        )
+        if not valid.all():
+            for ax in (ax_x, ax_mu):
+                ax.plot(
+                    omega[~valid],
+                    np.zeros((~valid).sum()),
+                    "x",
+                    color=COLORS["bare"],
+                    label="leaves the model's domain",
+                )
+        ax_x.set_ylabel("carrier amplitude (m)")
+        ax_x.set_title(f"Nonlinear response at F̄₀ = {params.f0:.4g} m/s² (Figs. 4 and 7)")
+        ax_mu.set_ylabel("friction coefficient μ (-)")
+        ax_mu.set_xlabel("forcing frequency ω (rad/s)")
+        for ax in (ax_x, ax_mu):
+            ax.set_ylim(bottom=0)
+            ax.legend(loc="upper right", fontsize=9)
+        self.nonlinear_image.value = _png(figure)
+        self.timings["nonlinear"] = time.perf_counter() - started
+        if valid.all():
+            self._say(f"nonlinear views computed in {self.timings['nonlinear']:.2f} s")
+        else:
+            self._say(
+                f"at {np.count_nonzero(~valid)} of {valid.size} frequencies the ball leaves the "
+                "model's domain (past the equator or detached): no numbers there",
+                error=True,
+            )
+        self._show_summary()
+
+    def _show_summary(self):
+        r = self.results
+        rows = [
+            ("largest linear amplitude", f"{r['peak']:.4f} m at {r['peak_omega']:.4f} rad/s"),
+            ("without absorber", f"{r['bare_peak']:.4f} m"),
+            ("reduction (linear)", f"{r['reduction']:.3f}"),
+            ("ball frequency √(g/1.4R̄)", f"{r['omega_abs']:.4f} rad/s"),
+        ]
+        if "nonlinear_peak" in r:
+            rows += [
+                ("largest nonlinear amplitude", f"{r['nonlinear_peak']:.4f} m"),
+                ("largest μ needed", f"{r['mu_max']:.4f}"),
+            ]
+        body = "".join(f"<tr><td>{name}</td><td><b>{value}</b></td></tr>" for name, value in rows)
+        self.summary.value = f'<table class="bva-explorer-numbers">{body}</table>'

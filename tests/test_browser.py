@@ -1,0 +1,134 @@
+"""Every page of the built book in headless Chromium, with the network cut off.
+
+Each page is served from a local HTTP server; any request to another host is
+blocked and counts as a failure. A page passes when no request failed, the console
+shows no error, every image loaded, every equation was typeset by the vendored
+MathJax (no raw TeX left), and saved widget states were rendered. Screenshots go
+to ``_build/screenshots/``.
+"""
+
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+import yaml
+from browser import chromium, inspect_page, open_page, serve
+
+ROOT = Path(__file__).resolve().parent.parent
+SCREENSHOTS = ROOT / "_build" / "screenshots"
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with chromium() as browser:
+        yield browser
+
+
+def _toc_pages():
+    toc = yaml.safe_load((ROOT / "book" / "_toc.yml").read_text())
+    pages = [toc["root"]]
+    for part in toc["parts"]:
+        pages += [chapter["file"] for chapter in part["chapters"]]
+    return pages
+
+
+def test_every_page_renders_offline(built_site, browser):
+    pages = sorted(p.relative_to(built_site).as_posix() for p in built_site.glob("**/*.html"))
+    pages = [p for p in pages if not p.startswith("_")]  # _static, _sources
+    for doc in _toc_pages():
+        assert f"{doc}.html" in pages, f"{doc} is in the table of contents but was not built"
+    problems = {}
+    with serve(built_site) as base:
+        for name in pages:
+            if name == "index.html":  # a redirect to intro.html
+                continue
+            page, log = open_page(browser, base)
+            shot = SCREENSHOTS / (name.removesuffix(".html").replace("/", "__") + ".png")
+            found, state = inspect_page(page, log, base + name, screenshot=shot)
+            if name.startswith("executed/") and not state["math"] and "explorer" not in name:
+                found.append("no math on a chapter page: is MathJax's input recognised?")
+            if found:
+                problems[name] = found
+            page.context.close()
+    assert not problems, "\n".join(f"{n}: {p}" for n, ps in problems.items() for p in ps)
+
+
+def test_explorer_page_shows_its_saved_widgets(built_site, browser):
+    with serve(built_site) as base:
+        page, log = open_page(browser, base)
+        found, state = inspect_page(page, log, base + "executed/10_explorer.html")
+        assert not found
+        assert state["widgets"] >= 6  # one slider per parameter
+        # the two figures of the saved state, as images inside the widget area
+        sizes = page.eval_on_selector_all(
+            ".jupyter-widgets img", "els => els.map(e => [e.naturalWidth, e.naturalHeight])"
+        )
+        assert len(sizes) == 2 and all(w > 300 and h > 200 for w, h in sizes), sizes
+        assert "live Python kernel" in page.inner_text("body")
+        page.context.close()
+
+
+def test_the_site_names_no_outside_script(built_site):
+    """No script, style sheet or font is loaded from outside the site."""
+    pattern = re.compile(r'<(?:script|link)[^>]+(?:src|href)="(https?:)?//', re.IGNORECASE)
+    offenders = [
+        p.name for p in built_site.glob("**/*.html") if pattern.search(p.read_text("utf-8"))
+    ]
+    assert not offenders
+
+
+# The checks above must be able to fail: break a copy of a page and look again.
+
+
+def _broken_copy(built_site, tmp_path, page, old, new):
+    site = tmp_path / "site"
+    shutil.copytree(built_site, site, ignore=shutil.ignore_patterns("executed"))
+    (site / "executed").mkdir()
+    text = (built_site / page).read_text("utf-8")
+    assert old in text
+    (site / page).write_text(text.replace(old, new, 1), "utf-8")
+    return site
+
+
+@pytest.mark.parametrize(
+    "old, new, expected",
+    [
+        (
+            '<span class="math',
+            '<span class="math">\\(\\notamacro{x}\\)</span> <span class="math',
+            "MathJax error",
+        ),
+        (
+            "<img alt=",
+            '<img src="_images/missing.png" alt="missing"> <img alt=',
+            "image not loaded",
+        ),
+        (
+            "</body>",
+            '<script src="https://example.invalid/x.js"></script></body>',
+            "request outside the site",
+        ),
+        ("</body>", "<script>undefined_function()</script></body>", "console error"),
+        ("</article>", "<p>left over: $$ \\omega_1 $$</p></article>", "raw TeX"),
+    ],
+    ids=["math-error", "missing-image", "outside-request", "script-error", "raw-tex"],
+)
+def test_the_checks_catch_a_broken_page(built_site, browser, tmp_path, old, new, expected):
+    page_name = "executed/02_linear_afc.html"
+    site = _broken_copy(built_site, tmp_path, page_name, old, new)
+    with serve(site) as base:
+        page, log = open_page(browser, base)
+        found, _ = inspect_page(page, log, base + page_name)
+        page.context.close()
+    assert any(expected in problem for problem in found), found
+
+
+def test_pages_without_mathjax_fail(built_site, browser, tmp_path):
+    page_name = "executed/02_linear_afc.html"
+    site = _broken_copy(built_site, tmp_path, page_name, "vendor/mathjax/tex-mml-chtml.js", "x.js")
+    with serve(site) as base:
+        page, log = open_page(browser, base)
+        found, _ = inspect_page(page, log, base + page_name)
+        page.context.close()
+    assert any("MathJax" in p or "failed request" in p for p in found), found

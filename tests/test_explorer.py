@@ -1,0 +1,129 @@
+"""The parameter explorer (bva_lib.widgets), driven from Python as a reader would."""
+
+import dataclasses
+import time
+
+import numpy as np
+import pytest
+from reference import OTHER
+
+import bva_lib
+from bva_lib.widgets import SLIDERS, Explorer, slider_range
+
+
+@pytest.fixture(scope="module")
+def explorer():
+    return Explorer()
+
+
+def _dense_peak(params):
+    """The largest linear amplitude on a dense grid: a second route to the maxima."""
+    omega = np.linspace(0.3, 3.0, 200_001) * params.omega0
+    return float(np.max(bva_lib.linear_amplitude(params, omega)))
+
+
+def test_starts_at_the_papers_system(explorer):
+    assert explorer.params == bva_lib.PAPER
+    assert set(explorer.sliders) == set(SLIDERS) == {"nu", "omega0", "n_x", "f0", "rbar", "n_eta"}
+    assert explorer.results["peak"] == pytest.approx(1.02994, abs=1e-5)
+    assert explorer.results["bare_peak"] == pytest.approx(3.774082, abs=1e-6)
+    assert explorer.results["nonlinear_peak"] == pytest.approx(1.39, abs=0.01)
+    assert explorer.linear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
+    assert explorer.nonlinear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_moving_a_slider_updates_figure_and_numbers(explorer):
+    explorer.reset()
+    before = dict(explorer.results)
+    linear_png, nonlinear_png = explorer.linear_image.value, explorer.nonlinear_image.value
+    explorer.sliders["rbar"].value = 5.2
+    changed = dataclasses.replace(bva_lib.PAPER, rbar=5.2)
+    assert explorer.params == changed
+    assert explorer.linear_image.value != linear_png
+    assert explorer.nonlinear_image.value != nonlinear_png
+    assert explorer.results["peak"] != before["peak"]
+    assert explorer.results["peak"] == pytest.approx(_dense_peak(changed), rel=1e-7)
+    assert explorer.results["omega_abs"] == pytest.approx(np.sqrt(9.81 / (1.4 * 5.2)))
+    assert explorer.results["bare_peak"] == before["bare_peak"]  # the bare carrier is unchanged
+    assert f"{explorer.results['peak']:.4f} m" in explorer.summary.value
+    response = bva_lib.frequency_response(changed, np.linspace(0.99, 1.63, 49))
+    assert explorer.results["nonlinear_peak"] == pytest.approx(
+        np.max(response.x_amplitude), rel=0.02
+    )
+
+
+def test_the_linear_view_updates_within_0_3_s(explorer):
+    explorer.auto_nonlinear.value = False
+    try:
+        times = []
+        for value in (0.04, 0.06, 0.05):
+            started = time.perf_counter()
+            explorer.sliders["nu"].value = value
+            times.append(time.perf_counter() - started)
+        assert max(times) < 0.3, times
+        assert "out of date" in explorer.status.value
+        assert "nonlinear_peak" not in explorer.results
+    finally:
+        explorer.auto_nonlinear.value = True
+        explorer.reset()
+
+
+def test_the_nonlinear_views_say_they_are_computing(explorer):
+    seen = []
+    explorer.status.observe(lambda change: seen.append(change["new"]), names="value")
+    explorer.sliders["n_eta"].value = 0.25
+    assert any("computing" in text for text in seen)
+    assert "computed in" in explorer.status.value
+    explorer.reset()
+
+
+def test_reset_returns_every_slider_to_the_start(explorer):
+    explorer.set_params(nu=0.1, omega0=1.0, n_x=0.05, f0=0.1, rbar=3.0, n_eta=0.3)
+    assert explorer.params != bva_lib.PAPER
+    explorer.reset_button.click()
+    assert explorer.params == bva_lib.PAPER
+    assert explorer.results["peak"] == pytest.approx(1.02994, abs=1e-5)
+
+
+@pytest.mark.parametrize("method", ["graphical", "minimax"])
+def test_tune_sets_the_chosen_optimum(explorer, method):
+    explorer.set_params(rbar=3.5, n_eta=0.4)
+    explorer.method.value = method
+    explorer.tune_button.click()
+    expected = bva_lib.tune(dataclasses.replace(bva_lib.PAPER, rbar=3.5, n_eta=0.4), method)
+    assert explorer.params.rbar == pytest.approx(expected.rbar, rel=1e-9)
+    assert explorer.params.n_eta == pytest.approx(expected.n_eta, rel=1e-9)
+    assert explorer.results["peak"] == pytest.approx(expected.peak, rel=1e-6)
+    explorer.reset()
+
+
+def test_leaving_the_domain_is_reported_not_drawn(explorer):
+    explorer.set_params(f0=0.06 * 9.81)
+    assert explorer.results["nonlinear_valid"] is False
+    assert "leaves the model's domain" in explorer.status.value
+    explorer.reset()
+
+
+def test_tuning_without_a_ball_says_why(explorer):
+    explorer.set_params(nu=0.0)
+    explorer.tune_button.click()
+    assert "cannot tune" in explorer.status.value and "nu" in explorer.status.value
+    explorer.reset()
+
+
+def test_another_system_gets_sliders_around_its_values():
+    other = Explorer(OTHER, auto_nonlinear=False)
+    assert other.params == OTHER
+    for name, slider in other.sliders.items():
+        low, high, step = slider_range(name, getattr(OTHER, name))
+        assert slider.min == low <= getattr(OTHER, name) <= slider.max == high
+    assert other.results["peak"] == pytest.approx(_dense_peak(OTHER), rel=1e-7)
+
+
+def test_bad_input_is_refused_with_the_parameter_named(explorer):
+    with pytest.raises(ValueError, match="rbar"):
+        explorer.set_params(rbar=1e6)
+    with pytest.raises(ValueError, match="unknown parameter 'g'"):
+        explorer.set_params(g=1.0)
+    with pytest.raises(TypeError, match="params"):
+        Explorer({"nu": 0.05})
