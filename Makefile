@@ -65,4 +65,4 @@ format: $(PKG_STAMP)
 	$(BIN)/ruff check --fix $(LINTED)
 
 clean:
-	rm -rf _build book/executed .pytest_cache
+	rm -rf _build book/executed book/_assets .pytest_cache

@@ -54,6 +54,7 @@ SLIDERS = {
 }
 
 N_STEPS = 400  # slider steps over its range
+NONLINEAR_RESULTS = ("nonlinear_peak", "mu_max", "nonlinear_valid")
 
 
 def slider_range(name, start):
@@ -74,6 +75,14 @@ def _png(figure):
     return buffer.getvalue()
 
 
+def _message_png(text):
+    """A small figure that only says ``text`` (in place of a view that failed)."""
+    figure, (ax,) = _figure(1, 1.6)
+    ax.axis("off")
+    ax.text(0.5, 0.5, text, ha="center", va="center", color=COLORS["bare"], wrap=True)
+    return _png(figure)
+
+
 def _figure(nrows=1, height=3.6):
     with mpl.rc_context(BOOK_STYLE):
         figure = Figure(figsize=(7.0, height), dpi=96, layout="constrained")
@@ -86,6 +95,29 @@ def _band(params, widen=(0.6, 1.45)):
     low = min(params.omega0, params.omega_abs) * widen[0]
     high = max(params.omega0, params.omega_abs) * widen[1]
     return low, high
+
+
+def _number(value, unit, decimals=4):
+    """A value for the table of numbers; inf is an undamped resonance, nan no value."""
+    if math.isinf(value):
+        return "unbounded (an undamped mode)"
+    if math.isnan(value):
+        return "none"
+    return f"{value:.{decimals}f} {unit}".strip()
+
+
+def _largest_peak(params):
+    """(omega, amplitude) of the largest linear maximum; amplitude inf for an undamped mode.
+
+    With no force (f0 = 0) every amplitude is zero: (omega0, 0.0).
+    """
+    if params.f0 == 0:
+        return params.omega0, 0.0
+    try:
+        top = max(linear_peaks(params), key=lambda peak: peak.amplitude)
+    except ValueError:  # an undamped mode: the AFC is unbounded
+        return math.nan, math.inf
+    return top.omega, top.amplitude
 
 
 class Explorer:
@@ -164,6 +196,7 @@ class Explorer:
         self.reset_button.on_click(self.reset)
         self.tune_button.on_click(self.tune)
         self.compute_button.on_click(lambda _: self.update_nonlinear())
+        self.auto_nonlinear.observe(self._auto_changed, names="value")
         self.status = widgets.HTML()
         self.summary = widgets.HTML()
         self.linear_image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%"))
@@ -244,10 +277,17 @@ class Explorer:
         if self.auto_nonlinear.value:
             self.update_nonlinear()
         else:
-            self.results = {k: v for k, v in self.results.items() if not k.startswith("nonlinear")}
-            self.results.pop("mu_max", None)
+            self._forget_nonlinear()
             self._say("nonlinear views out of date: press “Compute nonlinear”")
             self._show_summary()
+
+    def _forget_nonlinear(self):
+        for key in NONLINEAR_RESULTS:
+            self.results.pop(key, None)
+
+    def _auto_changed(self, change):
+        if change["new"]:
+            self.update_nonlinear()
 
     def _say(self, text, error=False):
         color = COLORS["bare"] if error else "inherit"
@@ -259,14 +299,13 @@ class Explorer:
         params = self.params
         bare = dataclasses.replace(params, nu=0.0)
         omega = np.linspace(*_band(params), self.n_linear)
-        peaks = linear_peaks(params)
-        top = max(peaks, key=lambda peak: peak.amplitude)
-        bare_top = max(linear_peaks(bare), key=lambda peak: peak.amplitude)
+        top_omega, top = _largest_peak(params)
+        _, bare_top = _largest_peak(bare)
         self.results.update(
-            peak=top.amplitude,
-            peak_omega=top.omega,
-            bare_peak=bare_top.amplitude,
-            reduction=bare_top.amplitude / top.amplitude,
+            peak=top,
+            peak_omega=top_omega,
+            bare_peak=bare_top,
+            reduction=bare_top / top if top > 0 else math.nan,
             omega_abs=params.omega_abs,
         )
         figure, (ax,) = _figure()
@@ -280,14 +319,11 @@ class Explorer:
             linestyle="--",
             label="without absorber (ν = 0)",
         )
-        ax.plot(
-            [top.omega],
-            [top.amplitude],
-            "o",
-            color=COLORS["absorber"],
-            label=f"largest maximum {top.amplitude:.4g} m",
-        )
-        ax.set_ylim(0, 1.25 * max(top.amplitude, min(bare_top.amplitude, 4 * top.amplitude)))
+        if math.isfinite(top) and top > 0:
+            ax.plot([top_omega], [top], "o", color=COLORS["absorber"],
+                    label=f"largest maximum {top:.4g} m")  # fmt: skip
+        shown = top if math.isfinite(top) else np.max(linear_amplitude(params, omega))
+        ax.set_ylim(0, 1.25 * max(shown, min(bare_top, 4 * shown)) or 1.0)
         ax.set_xlabel("forcing frequency ω (rad/s)")
         ax.set_ylabel("carrier amplitude A (m)")
         ax.set_title("Linear AFC (the paper's Figs. 4 and 5)")
@@ -306,7 +342,10 @@ class Explorer:
             omega = np.linspace(*_band(params, (0.8, 1.25)), self.n_nonlinear)
             response = frequency_response(params, omega)
         except (ValueError, ArithmeticError, RuntimeError) as error:
+            self._forget_nonlinear()
+            self.nonlinear_image.value = _message_png(f"nonlinear response failed:\n{error}")
             self._say(f"nonlinear response failed: {error}", error=True)
+            self._show_summary()
             return
         finally:
             self.compute_button.disabled = False
@@ -367,16 +406,19 @@ class Explorer:
 
     def _show_summary(self):
         r = self.results
+        peak = _number(r["peak"], "m")
+        if math.isfinite(r["peak"]) and r["peak"] > 0:
+            peak += f" at {r['peak_omega']:.4f} rad/s"
         rows = [
-            ("largest linear amplitude", f"{r['peak']:.4f} m at {r['peak_omega']:.4f} rad/s"),
-            ("without absorber", f"{r['bare_peak']:.4f} m"),
-            ("reduction (linear)", f"{r['reduction']:.3f}"),
-            ("ball frequency √(g/1.4R̄)", f"{r['omega_abs']:.4f} rad/s"),
+            ("largest linear amplitude", peak),
+            ("without absorber", _number(r["bare_peak"], "m")),
+            ("reduction (linear)", _number(r["reduction"], "", 3)),
+            ("ball frequency √(g/1.4R̄)", _number(r["omega_abs"], "rad/s")),
         ]
         if "nonlinear_peak" in r:
             rows += [
-                ("largest nonlinear amplitude", f"{r['nonlinear_peak']:.4f} m"),
-                ("largest μ needed", f"{r['mu_max']:.4f}"),
+                ("largest nonlinear amplitude", _number(r["nonlinear_peak"], "m")),
+                ("largest μ needed", _number(r["mu_max"], "")),
             ]
         body = "".join(f"<tr><td>{name}</td><td><b>{value}</b></td></tr>" for name, value in rows)
         self.summary.value = f'<table class="bva-explorer-numbers">{body}</table>'

@@ -238,6 +238,7 @@ def build_for_parameters(path, target=None):
     try:
         source = staging_source / "book"
         shutil.copytree(BOOK, source, ignore=shutil.ignore_patterns("executed", ".*"))
+        _vendor_assets().vendor(source)  # fail early, before the notebooks run
         executed = target / "executed"
         staging = Path(tempfile.mkdtemp(prefix=".executed-", dir=target))
         try:
@@ -281,8 +282,10 @@ def main(argv=None):
         print(f"book for {args.params} built: {index.relative_to(ROOT)}")
         return 0
     try:
+        if not args.execute_only:
+            _vendor_assets().vendor(BOOK)  # fail early, before the notebooks run
         execute_notebooks(args.executed, timeout=args.timeout)
-    except NotebookFailed as error:
+    except RuntimeError as error:  # NotebookFailed, or vendoring
         print(f"make book: {error}; nothing from this run was published", file=sys.stderr)
         return 1
     if args.execute_only:

@@ -99,7 +99,7 @@ def fetch(package, cache=CACHE):
     tarball = cache / package.tarball_name
     if not tarball.exists() or _integrity(tarball) != package.integrity:
         with tempfile.TemporaryDirectory(dir=cache) as scratch:
-            command = ["npm", "pack", f"{package.name}@{package.version}", "--silent"]
+            command = ["npm", "pack", f"{package.name}@{package.version}", "--loglevel=error"]
             try:
                 result = subprocess.run(
                     command + ["--pack-destination", scratch],
@@ -112,7 +112,9 @@ def fetch(package, cache=CACHE):
                 ) from None
             if result.returncode != 0:
                 raise RuntimeError(
-                    f"npm pack {package.name}@{package.version} failed: {result.stderr.strip()}"
+                    f"npm pack {package.name}@{package.version} failed: {result.stderr.strip()} "
+                    "(the npm registry must be reachable once; the tarball is then cached in "
+                    f"{cache})"
                 )
             Path(scratch, package.tarball_name).replace(tarball)
     found = _integrity(tarball)

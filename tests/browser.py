@@ -136,7 +136,7 @@ async () => {
   const widgetState = document.querySelector(
       'script[type="application/vnd.jupyter.widget-state+json"]') !== null;
   return {
-    mathjax: !!window.MathJax,
+    mathjax: !!(window.MathJax && window.MathJax.version),
     math: math.length,
     unrendered: unrendered,
     mathErrors: mathErrors,
@@ -149,6 +149,12 @@ async () => {
                    || []),
   };
 }
+"""
+
+# Every saved widget view has been drawn next to its script tag by the widget manager.
+_ALL_VIEWS_DRAWN = """
+Array.from(document.querySelectorAll('script[type="application/vnd.jupyter.widget-view+json"]'))
+     .every(s => s.parentElement.querySelector('.widget-subarea > .jupyter-widgets'))
 """
 
 # Raw TeX left in the text a reader sees (code and rendered math removed first).
@@ -169,9 +175,9 @@ def inspect_page(page, log, url, screenshot=None, timeout_ms=60_000):
     )
     state = page.evaluate(_INSPECT)
     if state["widgetState"]:
-        # the widget manager renders after load: wait for its views to appear
+        # the widget manager renders after load: wait until every saved view is drawn
         try:
-            page.wait_for_selector(".jupyter-widgets", timeout=timeout_ms)
+            page.wait_for_function(_ALL_VIEWS_DRAWN, timeout=timeout_ms)
             page.wait_for_load_state("networkidle", timeout=timeout_ms)
             page.wait_for_function(
                 "Array.from(document.images).every(i => i.complete)", timeout=timeout_ms

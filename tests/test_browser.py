@@ -45,28 +45,35 @@ def test_every_page_renders_offline(built_site, browser):
                 continue
             page, log = open_page(browser, base)
             shot = SCREENSHOTS / (name.removesuffix(".html").replace("/", "__") + ".png")
-            found, state = inspect_page(page, log, base + name, screenshot=shot)
-            if name.startswith("executed/") and not state["math"] and "explorer" not in name:
-                found.append("no math on a chapter page: is MathJax's input recognised?")
+            try:
+                found, state = inspect_page(page, log, base + name, screenshot=shot)
+                if name.startswith("executed/") and not state["math"]:
+                    found.append("no math on a chapter page: is MathJax's input recognised?")
+            except Exception as error:  # a time-out: record it, go on with the other pages
+                found = [f"page did not load: {error}"]
+            finally:
+                page.context.close()
             if found:
                 problems[name] = found
-            page.context.close()
     assert not problems, "\n".join(f"{n}: {p}" for n, ps in problems.items() for p in ps)
 
 
 def test_explorer_page_shows_its_saved_widgets(built_site, browser):
     with serve(built_site) as base:
         page, log = open_page(browser, base)
-        found, state = inspect_page(page, log, base + "executed/10_explorer.html")
-        assert not found
-        assert state["widgets"] >= 6  # one slider per parameter
-        # the two figures of the saved state, as images inside the widget area
-        sizes = page.eval_on_selector_all(
-            ".jupyter-widgets img", "els => els.map(e => [e.naturalWidth, e.naturalHeight])"
-        )
-        assert len(sizes) == 2 and all(w > 300 and h > 200 for w, h in sizes), sizes
-        assert "live Python kernel" in page.inner_text("body")
-        page.context.close()
+        try:
+            found, state = inspect_page(page, log, base + "executed/10_explorer.html")
+            sizes = page.eval_on_selector_all(
+                ".jupyter-widgets img", "els => els.map(e => [e.naturalWidth, e.naturalHeight])"
+            )
+            text = page.inner_text("body")
+        finally:
+            page.context.close()
+    assert not found
+    assert state["widgets"] >= 6  # one slider per parameter
+    # the two figures of the saved state, as images inside the widget area
+    assert len(sizes) == 2 and all(w > 300 and h > 200 for w, h in sizes), sizes
+    assert "live Python kernel" in text and "make explore" in text
 
 
 def test_the_site_names_no_outside_script(built_site):
@@ -79,6 +86,16 @@ def test_the_site_names_no_outside_script(built_site):
 
 
 # The checks above must be able to fail: break a copy of a page and look again.
+
+
+def _inspect(site, browser, page_name):
+    with serve(site) as base:
+        page, log = open_page(browser, base)
+        try:
+            found, _ = inspect_page(page, log, base + page_name)
+        finally:
+            page.context.close()
+    return found
 
 
 def _broken_copy(built_site, tmp_path, page, old, new):
@@ -110,25 +127,35 @@ def _broken_copy(built_site, tmp_path, page, old, new):
             "request outside the site",
         ),
         ("</body>", "<script>undefined_function()</script></body>", "console error"),
-        ("</article>", "<p>left over: $$ \\omega_1 $$</p></article>", "raw TeX"),
+        ("</article>", "<p>left over: \\omega_1 = \\frac{a}{b}</p></article>", "raw TeX"),
     ],
     ids=["math-error", "missing-image", "outside-request", "script-error", "raw-tex"],
 )
 def test_the_checks_catch_a_broken_page(built_site, browser, tmp_path, old, new, expected):
     page_name = "executed/02_linear_afc.html"
     site = _broken_copy(built_site, tmp_path, page_name, old, new)
-    with serve(site) as base:
-        page, log = open_page(browser, base)
-        found, _ = inspect_page(page, log, base + page_name)
-        page.context.close()
+    found = _inspect(site, browser, page_name)
     assert any(expected in problem for problem in found), found
 
 
 def test_pages_without_mathjax_fail(built_site, browser, tmp_path):
     page_name = "executed/02_linear_afc.html"
-    site = _broken_copy(built_site, tmp_path, page_name, "vendor/mathjax/tex-mml-chtml.js", "x.js")
-    with serve(site) as base:
-        page, log = open_page(browser, base)
-        found, _ = inspect_page(page, log, base + page_name)
-        page.context.close()
-    assert any("MathJax" in p or "failed request" in p for p in found), found
+    site = _broken_copy(
+        built_site, tmp_path, page_name, 'src="../_static/vendor/mathjax/', 'data-gone="'
+    )
+    found = _inspect(site, browser, page_name)
+    assert any("MathJax is not loaded" in p for p in found), found
+    assert any("math not typeset" in p for p in found), found
+    assert not any("failed request" in p for p in found), found  # nothing else was broken
+
+
+def test_every_chapter_offers_its_executed_notebook(built_site):
+    """The download button of each chapter gives the executed notebook, outputs included."""
+    import json
+
+    for page in sorted((built_site / "executed").glob("*.html")):
+        links = re.findall(r'href="(\.\./_sources/executed/[^"]+\.ipynb)"', page.read_text())
+        assert links, f"{page.name} has no download link for its notebook"
+        notebook = json.loads((page.parent / links[0]).resolve().read_text())
+        outputs = [o for c in notebook["cells"] if c["cell_type"] == "code" for o in c["outputs"]]
+        assert outputs, f"{links[0]} has no outputs"

@@ -68,6 +68,14 @@ def test_notebook_executes_without_errors(executed_notebooks, name):
         for output in cell.get("outputs", [])
         if "image/png" in output.get("data", {})
     ]
+    if name in WIDGET_PAGES:  # its figures are PNG images inside the saved widget state
+        state = notebook["metadata"]["widgets"]["application/vnd.jupyter.widget-state+json"]
+        images = [
+            model
+            for model in state["state"].values()
+            if model["model_name"] == "ImageModel" and model["state"].get("format") == "png"
+        ]
+        assert len(images) == 2, f"{name}: {len(images)} figures in its widget state"
     assert images, f"{name} draws no figure"
 
 
@@ -163,8 +171,9 @@ def _glued(notebook, key):
 
     for cell in load(notebook)["cells"]:
         for output in cell.get("outputs", []):
-            if output.get("metadata", {}).get("scrapbook", {}).get("name") == key:
-                return ast.literal_eval(output["data"]["text/plain"])
+            scrapbook = output.get("metadata", {}).get("scrapbook", {})
+            if scrapbook.get("name") == key:
+                return ast.literal_eval(output["data"][scrapbook["mime_prefix"] + "text/plain"])
     raise KeyError(key)
 
 
@@ -180,7 +189,7 @@ def test_results_page_lists_every_paper_value_with_glued_numbers(built_site, exe
         cells = [c.strip() for c in row.split("|")]
         assert cells[2] == f"{value.value} {value.unit}".strip(), (key, cells[2])
     pasted = re.findall(r"executed/(\w+)\.ipynb::((?:paper|nonlinear)_\w+?):([.+\w]+)`", source)
-    ours = [(doc, name, fmt) for doc, name, fmt in pasted if not name.endswith("_diff")]
+    ours = [(d, n, f) for d, n, f in pasted if not n.endswith(("_diff", "_agrees"))]
     assert len(ours) == len(rows) == len(PAPER_VALUES) + 2
     for doc, name, fmt in ours:
         value = _glued(executed_notebooks[doc], name)

@@ -54,7 +54,8 @@ def test_a_second_complete_site_with_its_own_numbers(mast_site, built_site):
     for page in sorted((built_site / "executed").glob("*.html")):
         mine = mast_site / "executed" / page.name
         assert mine.is_file(), f"{page.name} missing from the second site"
-        assert re.findall(r"<img", mine.read_text()), f"{page.name} has no figure"
+        figures = re.findall(r"<img|\"ImageModel\"", mine.read_text())  # ImageModel: widgets
+        assert figures, f"{page.name} has no figure"
     default = (built_site / "executed" / "02_linear_afc.html").read_text()
     mast = (mast_site / "executed" / "02_linear_afc.html").read_text()
     # the carrier without absorber: f0 / (2 n_x sqrt(omega0^2 - n_x^2))

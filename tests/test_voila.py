@@ -11,7 +11,6 @@ import re
 import socket
 import subprocess
 import time
-import urllib.request
 from pathlib import Path
 
 import pytest
@@ -47,11 +46,12 @@ def explorer_url(tmp_path_factory):
         )
     url = f"http://127.0.0.1:{port}/"
     try:
+        # wait for the port to listen (a GET of the page would start a kernel of its own)
         deadline = time.monotonic() + 60
         while True:
             try:
-                with urllib.request.urlopen(url, timeout=5):
-                    break
+                socket.create_connection(("127.0.0.1", port), timeout=2).close()
+                break
             except OSError:
                 if server.poll() is not None or time.monotonic() > deadline:
                     raise RuntimeError(f"Voila did not start:\n{log.read_text()}") from None
@@ -80,7 +80,7 @@ def _images(page):
 
 def test_dragging_a_slider_updates_plots_and_numbers(explorer_url):
     with chromium() as browser:
-        page, log = open_page(browser, explorer_url.split("?")[0])
+        page, log = open_page(browser, explorer_url)
         page.goto(explorer_url, wait_until="domcontentloaded", timeout=READY_TIMEOUT_MS)
         page.wait_for_function(
             "document.querySelectorAll('.widget-slider').length >= 6"
