@@ -36,7 +36,7 @@ from matplotlib.figure import Figure
 
 from .linear import linear_amplitude, linear_peaks
 from .optimal import METHODS, tune
-from .params import PAPER, Params
+from .params import PAPER, G, Params
 from .periodic import frequency_response
 from .plots import BOOK_STYLE, COLORS
 
@@ -48,7 +48,7 @@ SLIDERS = {
     "nu": ("ν = m/M", "", ".3f", (0.0, 4.0, 0.2)),
     "omega0": ("ω₀", "rad/s", ".3f", (0.25, 2.5, 0.0)),
     "n_x": ("n_x", "1/s", ".3f", (0.0, 4.0, 0.2)),
-    "f0": ("F̄₀ = F₀/M", "m/s²", ".4f", (0.0, 3.0, 0.1 * 9.81)),
+    "f0": ("F̄₀ = F₀/M", "m/s²", ".4f", (0.0, 3.0, 0.1 * G)),
     "rbar": ("R̄ = R − r", "m", ".3f", (0.1, 3.0, 0.0)),
     "n_eta": ("n_η", "1/s", ".3f", (0.0, 4.0, 1.0)),
 }

@@ -27,6 +27,7 @@ to the system's fixed frequency omega2, and ``design_force_g`` = f0 / g.
 """
 
 import argparse
+import functools
 import importlib.util
 import json
 import shutil
@@ -43,6 +44,7 @@ CONFIG = ROOT / "_config.yml"
 CELL_TIMEOUT = 600  # seconds per cell
 
 
+@functools.cache
 def _vendor_assets():
     """scripts/vendor_assets.py as a module (this script is also loaded by path)."""
     spec = importlib.util.spec_from_file_location(

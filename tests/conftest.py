@@ -7,8 +7,9 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _load_build_book():
-    spec = importlib.util.spec_from_file_location("build_book", ROOT / "scripts" / "build_book.py")
+def load_script(name):
+    """``scripts/<name>.py`` as a module (the scripts are not a package)."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -17,7 +18,19 @@ def _load_build_book():
 @pytest.fixture(scope="session")
 def build_book():
     """The book's build script (scripts/build_book.py) as a module."""
-    return _load_build_book()
+    return load_script("build_book")
+
+
+@pytest.fixture(scope="session")
+def vendor_assets():
+    """scripts/vendor_assets.py as a module."""
+    return load_script("vendor_assets")
+
+
+@pytest.fixture(scope="session")
+def explore_script():
+    """scripts/explore.py (what `make explore` runs) as a module."""
+    return load_script("explore")
 
 
 @pytest.fixture(scope="session")

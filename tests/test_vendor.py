@@ -1,6 +1,5 @@
 """Vendoring the book's JavaScript from npm (scripts/vendor_assets.py)."""
 
-import importlib.util
 import io
 import subprocess
 import tarfile
@@ -10,16 +9,6 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture(scope="module")
-def vendor_assets():
-    spec = importlib.util.spec_from_file_location(
-        "vendor_assets", ROOT / "scripts" / "vendor_assets.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_the_configuration_points_at_the_vendored_files(vendor_assets):

@@ -6,13 +6,13 @@ local server are blocked and must not happen.
 """
 
 import dataclasses
-import importlib.util
 import re
 import socket
 import subprocess
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from browser import chromium, open_page
 
@@ -22,13 +22,6 @@ ROOT = Path(__file__).resolve().parent.parent
 READY_TIMEOUT_MS = 180_000
 
 
-def _explore_script():
-    spec = importlib.util.spec_from_file_location("explore", ROOT / "scripts" / "explore.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def _free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -36,9 +29,9 @@ def _free_port():
 
 
 @pytest.fixture(scope="module")
-def explorer_url(tmp_path_factory):
+def explorer_url(tmp_path_factory, explore_script):
     port = _free_port()
-    command, env = _explore_script().voila_command(port)
+    command, env = explore_script.voila_command(port)
     log = tmp_path_factory.mktemp("voila") / "voila.log"
     with open(log, "w") as out:
         server = subprocess.Popen(
@@ -118,10 +111,15 @@ def test_dragging_a_slider_updates_plots_and_numbers(explorer_url):
         page.context.close()
 
     assert rbar > bva_lib.PAPER.rbar
+    # the new system's values by a second route: the largest value on a dense grid, and
+    # the ball's frequency from its formula (the readout rounds rbar to 3 decimals)
     moved = dataclasses.replace(bva_lib.PAPER, rbar=rbar)
-    expected = max(p.amplitude for p in bva_lib.linear_peaks(moved))
+    omega = np.linspace(0.5, 2.5, 200_001)
+    expected = float(np.max(bva_lib.linear_amplitude(moved, omega)))
     assert after["largest linear amplitude"] == pytest.approx(expected, rel=2e-3)
-    assert after["ball frequency √(g/1.4R̄)"] == pytest.approx(moved.omega_abs, rel=1e-3)
+    assert after["ball frequency √(g/1.4R̄)"] == pytest.approx(
+        np.sqrt(9.81 / (1.4 * rbar)), rel=1e-3
+    )
     assert after["largest nonlinear amplitude"] != before["largest nonlinear amplitude"]
     assert after["without absorber"] == before["without absorber"]
     assert not log.blocked, log.blocked

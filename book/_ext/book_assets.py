@@ -1,8 +1,9 @@
 """Small Sphinx extension of the book: each page's scripts, once.
 
-sphinx-thebe (loaded by Jupyter Book even with thebe off) can register its inline
-configuration script twice, which declares ``const THEBE_JS_URL`` twice and
-raises a console error on every page. Identical scripts are kept once.
+In this build, the inline scripts of sphinx-thebe (loaded by Jupyter Book even with
+thebe off) and sphinx-togglebutton reach each page twice; thebe's declares
+``const THEBE_JS_URL``, so the second copy raises a console error on every page.
+Identical scripts (same file, same attributes) are kept once, whoever added them.
 """
 
 
