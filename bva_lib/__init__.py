@@ -6,15 +6,15 @@ equations of motion, the linear amplitude-frequency characteristic, the
 equal-peaks tuning, and one plotting style for the whole book.
 """
 
-from .backbone import ball_free_frequency
-from .contact import normal_reaction, required_friction, tangential_reaction
-from .linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linear_response
-from .model import accelerations, energy, power, rhs
-from .optimal import TuningResult, tune
-from .params import PAPER, G, Params
-from .periodic import FrequencyResponse, continuation, frequency_response
-from .sliding import SlidingSimulation, SlidingSteadyState, simulate_sliding, steady_state_sliding
-from .time_domain import (
+from .studies.backbone import ball_free_frequency
+from .system.contact import normal_reaction, required_friction, tangential_reaction
+from .studies.linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linear_response
+from .system.model import accelerations, energy, power, rhs
+from .studies.optimal import TuningResult, tune
+from .system.params import PAPER, G, Params
+from .studies.response import FrequencyResponse, continuation, frequency_response
+from .studies.sliding import SlidingSimulation, SlidingSteadyState, simulate_sliding, steady_state_sliding
+from .studies.steady import (
     Simulation,
     SteadyState,
     SteadyStateSweep,
@@ -22,7 +22,7 @@ from .time_domain import (
     steady_state,
     steady_state_sweep,
 )
-from .tuning import (
+from .studies.tuning import (
     equal_height_n_eta,
     equal_height_rbar,
     fixed_point_frequencies,

@@ -231,7 +231,7 @@ def build_for_parameters(path, target=None):
     (default ``_build/params/<file stem>``). Returns the site's index page. The default
     book is not touched.
     """
-    from bva_lib.params import load_params
+    from bva_lib.system.params import load_params
 
     params = load_params(path)  # raises ValueError before any notebook runs
     target = Path(target) if target else ROOT / "_build" / "params" / Path(path).stem

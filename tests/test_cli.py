@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from bva_lib import PAPER
-from bva_lib.cli import main
-from bva_lib.optimal import METHODS
+from bva_lib.faces.cli import main
+from bva_lib.studies.optimal import METHODS
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -6,7 +6,7 @@ import math
 import pytest
 
 from bva_lib import PAPER, frequency_response
-from bva_lib.design import DENSITIES, size_absorber
+from bva_lib.studies.design import DENSITIES, size_absorber
 
 
 def test_sizing_from_mass_and_density():

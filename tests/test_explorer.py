@@ -1,4 +1,4 @@
-"""The parameter explorer (bva_lib.widgets), driven from Python as a reader would."""
+"""The parameter explorer (bva_lib.faces.widgets), driven from Python as a reader would."""
 
 import dataclasses
 import re
@@ -9,7 +9,7 @@ import pytest
 from reference import OTHER
 
 import bva_lib
-from bva_lib.widgets import SLIDERS, Explorer, _band, slider_range
+from bva_lib.faces.widgets import SLIDERS, Explorer, _band, slider_range
 
 
 @pytest.fixture(scope="module")
@@ -113,7 +113,7 @@ def test_the_ends_of_the_sliders_give_numbers_not_errors(values, peak, bare_peak
 
 
 def test_a_failed_nonlinear_view_drops_its_old_numbers(explorer, monkeypatch):
-    import bva_lib.widgets as widgets
+    import bva_lib.faces.widgets as widgets
 
     def failing(*args, **kwargs):
         raise RuntimeError("no convergence")

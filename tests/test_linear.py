@@ -6,7 +6,7 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from bva_lib import PAPER, Params, linear_amplitude, linear_peaks, linear_response
-from bva_lib.linear import afc_terms
+from bva_lib.studies.linear import afc_terms
 
 
 def other_systems(count=12, seed=7):

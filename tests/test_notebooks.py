@@ -178,7 +178,7 @@ def _glued(notebook, key):
 
 
 def test_results_page_lists_every_paper_value_with_glued_numbers(built_site, executed_notebooks):
-    from bva_lib.paper import PAPER_VALUES
+    from bva_lib.faces.paper import PAPER_VALUES
 
     source = (ROOT / "book" / "results.md").read_text()
     rows = re.findall(r"^\|(.+)\|$", source, flags=re.M)[2:]

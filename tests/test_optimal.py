@@ -9,7 +9,7 @@ from scipy.integrate import quad
 from scipy.optimize import minimize
 
 from bva_lib import PAPER, Params, linear_amplitude, linear_response
-from bva_lib.optimal import (
+from bva_lib.studies.optimal import (
     METHODS,
     equivalent_tmd,
     from_tmd,
@@ -65,7 +65,7 @@ def test_minimax_is_a_minimum_on_an_independent_grid(params):
 
 
 def test_minimax_is_found_from_far_starts():
-    from bva_lib.optimal import _optimise, peak_amplitude
+    from bva_lib.studies.optimal import _optimise, peak_amplitude
 
     reference = tune(PAPER, "minimax")
     for start in [(2.0, 0.05), (9.0, 0.6), (4.0, 1.0)]:

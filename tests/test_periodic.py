@@ -16,8 +16,8 @@ from bva_lib import (
     rhs,
     steady_state,
 )
-from bva_lib.backbone import ball_amplitude_at_frequency
-from bva_lib.periodic import HarmonicBalance, continuation
+from bva_lib.studies.backbone import ball_amplitude_at_frequency
+from bva_lib.studies.response import HarmonicBalance, continuation
 
 # a lightly damped absorber whose response folds over near omega = 1.11 rad/s
 FOLDING = dataclasses.replace(PAPER, n_eta=0.03, f0=0.02 * 9.81)

@@ -23,7 +23,7 @@ from bva_lib import (
     steady_state_sweep,
     tangential_reaction,
 )
-from bva_lib.time_domain import _refined_extreme
+from bva_lib.studies.steady import _refined_extreme
 
 OMEGA2 = 1.3641441
 STRONG = dataclasses.replace(PAPER, f0=0.1 * 9.81)  # the ball detaches (notebook 06)

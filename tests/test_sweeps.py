@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from bva_lib import PAPER
-from bva_lib.nonlinear_tuning import nonlinear_peak
-from bva_lib.optimal import tune
-from bva_lib.sweeps import design_map
+from bva_lib.studies.nonlinear_tuning import nonlinear_peak
+from bva_lib.studies.optimal import tune
+from bva_lib.studies.sweeps import design_map
 
 GRID = dict(nu=[0.03, 0.05], detuning=[0.95, 1.05], force_g=[0.01, 0.03])
 

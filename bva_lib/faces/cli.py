@@ -27,11 +27,11 @@ import sys
 import numpy as np
 import yaml
 
-from .design import DENSITIES, size_absorber
-from .optimal import METHODS, tune
-from .params import FILE_KEYS, FORCE_KEYS, PAPER, Params, force_from_g, read_params_file
-from .periodic import frequency_response
-from .time_domain import simulate, steady_state
+from ..studies.design import DENSITIES, size_absorber
+from ..studies.optimal import METHODS, tune
+from ..system.params import FILE_KEYS, FORCE_KEYS, PAPER, Params, force_from_g, read_params_file
+from ..studies.response import frequency_response
+from ..studies.steady import simulate, steady_state
 
 __all__ = ["main", "build_parser", "system_from_args", "to_json"]
 
@@ -390,7 +390,7 @@ def run_design(args, params):
     Returns
     -------
     (dict, str)
-        The material, density, the :class:`~bva_lib.design.AbsorberDesign` fields and
+        The material, density, the :class:`~bva_lib.studies.design.AbsorberDesign` fields and
         their ``units``, and the table.
     """
     if args.density is not None:

@@ -1,6 +1,6 @@
 """The parameter explorer: ipywidgets sliders over the system, live AFC and friction views.
 
-:class:`Explorer` holds one slider per field of :class:`~bva_lib.params.Params`
+:class:`Explorer` holds one slider per field of :class:`~bva_lib.Params`
 (except ``g``), a reset-to-start button, a tune button (any method of
 :func:`bva_lib.tune`) and three views:
 
@@ -18,7 +18,7 @@ without a kernel (the static book), and the same code runs in JupyterLab and Voi
 
 Example
 -------
->>> from bva_lib.widgets import Explorer
+>>> from bva_lib.faces.widgets import Explorer
 >>> explorer = Explorer()
 >>> explorer.widget  # doctest: +SKIP
 """
@@ -34,10 +34,10 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .linear import linear_amplitude, linear_peaks
-from .optimal import METHODS, tune
-from .params import PAPER, G, Params
-from .periodic import frequency_response
+from ..studies.linear import linear_amplitude, linear_peaks
+from ..studies.optimal import METHODS, tune
+from ..system.params import PAPER, G, Params
+from ..studies.response import frequency_response
 from .plots import BOOK_STYLE, COLORS
 
 __all__ = ["Explorer", "SLIDERS", "slider_range"]

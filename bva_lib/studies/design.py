@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .periodic import frequency_response
+from .response import frequency_response
 
 __all__ = ["AbsorberDesign", "size_absorber", "DENSITIES"]
 

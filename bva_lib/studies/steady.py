@@ -20,8 +20,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
-from .contact import normal_reaction, required_friction, tangential_reaction
-from .model import accelerations
+from ..system.contact import normal_reaction, required_friction, tangential_reaction
+from ..system.model import accelerations
 
 __all__ = [
     "Simulation",

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
-from .periodic import frequency_response
+from .response import frequency_response
 
 __all__ = ["NonlinearTuning", "nonlinear_peak", "nonlinear_optimum"]
 

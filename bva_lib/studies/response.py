@@ -223,7 +223,7 @@ class HarmonicBalance:
     # -- describing an orbit ------------------------------------------------------------------
     def orbit(self, z, omega):
         """Describe the orbit with coefficients ``z``: extremes, friction, reaction, stability."""
-        from .contact import normal_reaction, required_friction
+        from ..system.contact import normal_reaction, required_friction
 
         p = self.params
         x, xd, xdd, e, ed, edd = self._signals(z, omega, self.fine_E, self.fine_ED, self.fine_EDD)
@@ -538,7 +538,7 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, **s
     -------
     FrequencyResponse
     """
-    from .time_domain import steady_state
+    from .steady import steady_state
 
     steady_options = {"max_periods": 800} | steady_options
     omega = np.atleast_1d(np.asarray(omega, dtype=float))

@@ -32,8 +32,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .periodic import _refined_min
-from .time_domain import (
+from .response import _refined_min
+from .steady import (
     _MESSAGES,
     COMPLETED,
     DETACHED,

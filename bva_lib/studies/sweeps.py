@@ -1,7 +1,7 @@
 """Large design sweeps: maps over mass ratio, detuning and force level.
 
 Each point of a map is a nonlinear frequency sweep (the peak carrier amplitude
-over the resonant band, :func:`bva_lib.nonlinear_tuning.nonlinear_peak`), so the
+over the resonant band, :func:`bva_lib.studies.nonlinear_tuning.nonlinear_peak`), so the
 points are farmed out to a :mod:`concurrent.futures` executor: local processes by
 default, or any other executor, such as a ``dask.distributed`` cluster::
 
@@ -22,7 +22,7 @@ import numpy as np
 
 from .nonlinear_tuning import nonlinear_peak
 from .optimal import tune
-from .params import Params
+from ..system.params import Params
 
 __all__ = ["DesignMap", "design_map"]
 
