@@ -7,13 +7,15 @@ equal-peaks tuning, and one plotting style for the whole book.
 """
 
 from .studies.backbone import ball_free_frequency
-from .system.contact import normal_reaction, required_friction, tangential_reaction
 from .studies.linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linear_response
-from .system.model import accelerations, energy, power, rhs
 from .studies.optimal import TuningResult, tune
-from .system.params import PAPER, G, Params
 from .studies.response import FrequencyResponse, continuation, frequency_response
-from .studies.sliding import SlidingSimulation, SlidingSteadyState, simulate_sliding, steady_state_sliding
+from .studies.sliding import (
+    SlidingSimulation,
+    SlidingSteadyState,
+    simulate_sliding,
+    steady_state_sliding,
+)
 from .studies.steady import (
     Simulation,
     SteadyState,
@@ -28,6 +30,9 @@ from .studies.tuning import (
     fixed_point_frequencies,
     fixed_point_heights,
 )
+from .system.contact import normal_reaction, required_friction, tangential_reaction
+from .system.model import accelerations, energy, power, rhs
+from .system.params import PAPER, G, Params
 
 __all__ = [
     "G",

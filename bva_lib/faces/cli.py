@@ -29,9 +29,9 @@ import yaml
 
 from ..studies.design import DENSITIES, size_absorber
 from ..studies.optimal import METHODS, tune
-from ..system.params import FILE_KEYS, FORCE_KEYS, PAPER, Params, force_from_g, read_params_file
 from ..studies.response import frequency_response
 from ..studies.steady import simulate, steady_state
+from ..system.params import FILE_KEYS, FORCE_KEYS, PAPER, Params, force_from_g, read_params_file
 
 __all__ = ["main", "build_parser", "system_from_args", "to_json"]
 

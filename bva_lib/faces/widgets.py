@@ -36,8 +36,8 @@ from matplotlib.figure import Figure
 
 from ..studies.linear import linear_amplitude, linear_peaks
 from ..studies.optimal import METHODS, tune
-from ..system.params import PAPER, G, Params
 from ..studies.response import frequency_response
+from ..system.params import PAPER, G, Params
 from .plots import BOOK_STYLE, COLORS
 
 __all__ = ["Explorer", "SLIDERS", "slider_range"]

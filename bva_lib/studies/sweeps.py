@@ -20,9 +20,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..system.params import Params
 from .nonlinear_tuning import nonlinear_peak
 from .optimal import tune
-from ..system.params import Params
 
 __all__ = ["DesignMap", "design_map"]
 
