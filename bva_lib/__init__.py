@@ -32,12 +32,14 @@ from .studies.tuning import (
 )
 from .system.contact import normal_reaction, required_friction, tangential_reaction
 from .system.model import accelerations, energy, power, rhs
-from .system.params import PAPER, G, Params
+from .system.params import PAPER, G, Params, is_paper, system_from
 
 __all__ = [
     "G",
     "PAPER",
     "Params",
+    "system_from",
+    "is_paper",
     "LinearPeak",
     "afc_terms",
     "linear_amplitude",

@@ -17,7 +17,16 @@ import numbers
 
 import numpy as np
 
-__all__ = ["Params", "PAPER", "G", "FILE_KEYS", "read_params_file", "load_params"]
+__all__ = [
+    "Params",
+    "PAPER",
+    "G",
+    "FILE_KEYS",
+    "system_from",
+    "is_paper",
+    "read_params_file",
+    "load_params",
+]
 
 G = 9.81
 """Gravitational acceleration used by the paper, m/s^2."""
@@ -167,6 +176,52 @@ def force_from_g(f0_g, g):
     return float(f0_g) * g
 
 
+def system_from(overrides=None, base=None):
+    """The system ``base`` (default :data:`PAPER`) with some values changed.
+
+    This is how every notebook and the command line build their system: the paper's
+    values are written once, here, and a reader names only what differs.
+
+    Parameters
+    ----------
+    overrides : dict, optional
+        Values by key of :data:`FILE_KEYS`: the fields of :class:`Params`, the force as
+        ``f0`` (m/s^2) or ``f0_g`` (a multiple of g). Empty or None: ``base`` itself.
+    base : Params, optional
+        The system the overrides apply to; default :data:`PAPER`.
+
+    Returns
+    -------
+    Params
+
+    Raises
+    ------
+    ValueError
+        For an unknown key (a typo is never ignored), both ``f0`` and ``f0_g``, or a
+        value out of range; the message names the key.
+    """
+    values = dict(overrides or {})
+    for key in values:
+        if key not in FILE_KEYS:
+            raise ValueError(f"unknown parameter {key!r} (allowed: {', '.join(FILE_KEYS)})")
+    if all(key in values for key in FORCE_KEYS):
+        raise ValueError("give f0 or f0_g, not both")
+    f0_g = values.pop("f0_g", None)
+    params = Params(**((base or PAPER).as_dict() | values))
+    if f0_g is not None:
+        params = dataclasses.replace(params, f0=force_from_g(f0_g, params.g))
+    return params
+
+
+def is_paper(params):
+    """True when ``params`` is exactly the paper's system :data:`PAPER`.
+
+    The notebooks compare with the paper's printed numbers exactly when this holds,
+    so a reader cannot switch those checks off by mistyping a default.
+    """
+    return params == PAPER
+
+
 def load_params(path, base=None):
     """The :class:`Params` of a YAML parameter file; missing keys from ``base`` (default PAPER).
 
@@ -177,11 +232,7 @@ def load_params(path, base=None):
         message names the file and the problem.
     """
     values = read_params_file(path)
-    f0_g = values.pop("f0_g", None)
     try:
-        params = Params(**((base or PAPER).as_dict() | values))
-        if f0_g is not None:
-            params = dataclasses.replace(params, f0=force_from_g(f0_g, params.g))
+        return system_from(values, base)
     except ValueError as error:
         raise ValueError(f"{path}: {error}") from None
-    return params
