@@ -10,7 +10,7 @@ PKG_STAMP := $(VENV)/.bva_lib-installed
 LINTED := bva_lib tests scripts benchmarks notebooks
 EXPLORE_PORT ?= 8866
 
-.PHONY: book test bench explore lab browser format venv clean help
+.PHONY: book test test-fast bench explore lab browser format venv clean help
 
 help:
 	@echo "make book   execute every notebook and build the HTML book in _build/html"
@@ -18,6 +18,8 @@ help:
 	@echo "            in _build/params/my_tower/html (the default book is untouched)"
 	@echo "make test   run the whole test suite (style, library, notebooks, book build,"
 	@echo "            every page in headless Chromium, installed by apt-get when missing)"
+	@echo "make test-fast  ruff check, then the library tests not marked slow (under a"
+	@echo "            minute): no notebooks, no book build, no browser"
 	@echo "make explore  serve the parameter explorer (Voila) on http://localhost:$(EXPLORE_PORT)/"
 	@echo "make lab    JupyterLab on the notebooks, with the project's environment"
 	@echo "make bench  time the nonlinear frequency response against brute force"
@@ -50,6 +52,15 @@ test: $(PKG_STAMP) browser
 	$(BIN)/ruff format --check $(LINTED)
 	$(BIN)/python -m pytest
 
+# The developer loop: the library tests without those marked slow (pyproject.toml) and
+# without the notebook, book, browser and Voila tests. `make test` is still the suite.
+FAST_IGNORE := $(addprefix --ignore=tests/,test_notebooks.py test_reference.py \
+	test_browser.py test_voila.py test_params_build.py)
+
+test-fast: $(PKG_STAMP)
+	$(BIN)/ruff check $(LINTED)
+	$(BIN)/python -m pytest -m "not slow" $(FAST_IGNORE)
+
 explore: $(PKG_STAMP)
 	@$(BIN)/python scripts/explore.py --port $(EXPLORE_PORT)
 
@@ -65,4 +76,4 @@ format: $(PKG_STAMP)
 	$(BIN)/ruff check --fix $(LINTED)
 
 clean:
-	rm -rf _build book/executed book/_assets .pytest_cache
+	rm -rf _build book/executed book/_assets book/_api .pytest_cache

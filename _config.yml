@@ -33,7 +33,35 @@ launch_buttons:
 sphinx:
   local_extensions:
     book_assets: book/_ext
+    api_stubs: book/_ext
+  # The library reference (book/reference.md) is generated from the docstrings.
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.autosummary
+    - sphinx.ext.napoleon
   config:
+    # Library reference: one page per module, written by autosummary into the generated
+    # (git-ignored) folder book/_api at each build; NumPy-style docstrings.
+    autosummary_generate: true
+    autosummary_ignore_module_all: false
+    autodoc_default_options:
+      members: true
+    autodoc_member_order: bysource
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true
+    # Types in Parameters, Returns and Attributes are shown as written, not looked up:
+    # they name NumPy arrays, shapes and SciPy objects that this offline build cannot link.
+    napoleon_use_param: false
+    napoleon_use_rtype: false
+    napoleon_custom_sections: [["Attributes", "params_style"]]
+    # Names outside the book, left unlinked (intersphinx needs a network). Regular
+    # expressions, because YAML gives lists and nitpick_ignore compares tuples.
+    nitpick_ignore_regex:
+      - [py:class, 'numpy\.ndarray']
+      - [py:func, 'scipy\.integrate\.solve_ivp']
+      - [py:func, 'scipy\.linalg\.expm']
+      - [py:func, 'dataclasses\.field']
+      - [py:mod, 'concurrent\.futures']
     html_context:
       default_mode: light
     html_show_copyright: false
@@ -44,7 +72,9 @@ sphinx:
     bibtex_reference_style: author_year
     nb_merge_streams: true
     nb_render_markdown_format: myst
-    suppress_warnings: ["mystnb.unknown_mime_type"]
+    # etoc.toctree: the autosummary tables of the library reference are toctrees (of the
+    # generated module pages), which sphinx-external-toc warns about in any page.
+    suppress_warnings: ["mystnb.unknown_mime_type", "etoc.toctree"]
     # Offline: MathJax, RequireJS and the widget manager are served from the site
     # itself, vendored from npm by scripts/vendor_assets.py into book/_assets.
     html_static_path: ["_assets", "_js"]

@@ -21,4 +21,5 @@ parts:
       - file: executed/10_explorer
   - caption: Back matter
     chapters:
+      - file: reference
       - file: references

@@ -7,7 +7,15 @@ equal-peaks tuning, and one plotting style for the whole book.
 """
 
 from .studies.backbone import ball_free_frequency
-from .studies.linear import LinearPeak, afc_terms, linear_amplitude, linear_peaks, linear_response
+from .studies.linear import (
+    LinearPeak,
+    afc_terms,
+    bare_carrier,
+    bare_peak,
+    linear_amplitude,
+    linear_peaks,
+    linear_response,
+)
 from .studies.optimal import TuningResult, tune
 from .studies.response import FrequencyResponse, continuation, frequency_response
 from .studies.sliding import (
@@ -45,6 +53,8 @@ __all__ = [
     "linear_amplitude",
     "linear_peaks",
     "linear_response",
+    "bare_carrier",
+    "bare_peak",
     "accelerations",
     "rhs",
     "energy",

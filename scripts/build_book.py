@@ -20,10 +20,11 @@ Usage::
 
 A parameter file (YAML) gives the system: omega0, nu, n_x, f0 (m/s^2) or f0_g
 (multiple of g), rbar, n_eta, g; missing keys keep the paper's values. It is
-checked before any notebook runs. Each notebook then receives the system's
-fields, its frequency ranges scaled by omega0 / 1.3 rad/s (the paper's), its
-``rbar`` and ``n_eta`` ranges scaled likewise, its forcing frequency ``omega`` set
-to the system's fixed frequency omega2, and ``design_force_g`` = f0 / g.
+checked before any notebook runs. Every notebook with a ``system`` parameter then
+receives the file's values as ``system``, a dict of overrides of the paper's
+system (``bva_lib.system_from(system)``); nothing else is passed. The notebooks
+express their frequency windows, forcing frequencies and force levels relative
+to the system, so they follow it by themselves.
 """
 
 import argparse
@@ -185,43 +186,27 @@ def build_site(source_dir, html_dir, config=CONFIG):
     return html_dir / "index.html"
 
 
-SCALED_BY_OMEGA0 = ("omega_min", "omega_max", "omega_band", "band")
+def notebook_parameters(notebook, system):
+    """The papermill parameters that rerun ``notebook`` for another system.
 
+    Parameters
+    ----------
+    notebook : path
+        A source notebook.
+    system : dict
+        Overrides of the paper's system, keys as in a parameter file.
 
-def _scaled(value, factor):
-    if isinstance(value, list | tuple):
-        return [v * factor for v in value]  # a list: papermill passes lists, not tuples
-    return value * factor
-
-
-def notebook_parameters(notebook, params):
-    """The papermill parameters that rerun ``notebook`` for the system ``params``."""
-    import ast
-
+    Returns
+    -------
+    dict
+        ``{"system": system}`` if the notebook has a ``system`` parameter, else ``{}``
+        (a notebook that does not depend on the system).
+    """
     import papermill
 
-    import bva_lib
-
-    paper = bva_lib.PAPER
-    defaults = papermill.inspect_notebook(str(notebook))
-    if "omega0" not in defaults:
-        return {}  # a notebook that does not depend on the system
-    values = {}
-    for name, spec in defaults.items():
-        default = ast.literal_eval(spec["default"]) if name not in params.as_dict() else None
-        if name in params.as_dict():
-            values[name] = getattr(params, name)
-        elif name == "design_force_g":
-            values[name] = params.f0 / params.g
-        elif name == "omega":
-            values[name] = bva_lib.fixed_point_frequencies(params)[1]
-        elif name in SCALED_BY_OMEGA0:
-            values[name] = _scaled(default, params.omega0 / paper.omega0)
-        elif name == "rbar_range":
-            values[name] = _scaled(default, params.rbar / paper.rbar)
-        elif name == "n_eta_range":
-            values[name] = _scaled(default, params.n_eta / paper.n_eta)
-    return values
+    if "system" not in papermill.inspect_notebook(str(notebook)):
+        return {}
+    return {"system": dict(system)}
 
 
 def build_for_parameters(path, target=None):
@@ -231,9 +216,10 @@ def build_for_parameters(path, target=None):
     (default ``_build/params/<file stem>``). Returns the site's index page. The default
     book is not touched.
     """
-    from bva_lib.system.params import load_params
+    from bva_lib.system.params import load_params, read_params_file
 
-    params = load_params(path)  # raises ValueError before any notebook runs
+    load_params(path)  # checks the whole system: raises ValueError before any notebook runs
+    system = read_params_file(path)  # the overrides, as the file gives them
     target = Path(target) if target else ROOT / "_build" / "params" / Path(path).stem
     target.mkdir(parents=True, exist_ok=True)
     staging_source = Path(tempfile.mkdtemp(prefix=".source-", dir=target))
@@ -248,7 +234,7 @@ def build_for_parameters(path, target=None):
                 execute_notebooks(
                     staging / notebook.stem,
                     notebooks=[notebook],
-                    parameters=notebook_parameters(notebook, params),
+                    parameters=notebook_parameters(notebook, system),
                 )
             if executed.exists():
                 shutil.rmtree(executed)

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from bva_lib import PAPER
-from bva_lib.faces.cli import main
+from bva_lib.faces.cli import build_parser, main
 from bva_lib.studies.optimal import METHODS
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -178,6 +178,23 @@ def test_options_override_yaml(capsys, tmp_path):
         (["sweep", "--omega-min", "1.5", "--omega-max", "1.0"], None, "--omega-min"),
         (["simulate", "--omega", "1.3"], None, "--t-end"),
         (["design", "--mass", "-5"], None, "--mass"),
+        (["design", "--mass", "1e5", "--density", "0"], None, "--density > 0 kg/m^3"),
+        (["simulate", "--omega", "1.3", "--t-end", "0"], None, "--t-end > 0 s"),
+        (
+            ["simulate", "--omega", "1.3", "--t-end", "5", "--samples-per-period", "1"],
+            None,
+            "--samples-per-period >= 2",
+        ),
+        (["simulate", "--omega", "nan", "--t-end", "5"], None, "--omega > 0 rad/s"),
+        (["simulate", "--omega", "1.3", "--steady", "--t-end", "5"], None, "--t-end"),
+        (["sweep", "--n", "0"], None, "--n >= 1"),
+        (["tune", "--f0-g", "-1"], None, "f0_g >= 0"),
+        (
+            ["tune", "--params", "{file}"],
+            "rbar: -1\n",
+            "system.yaml: Params.rbar = -1.0 is out of range",
+        ),
+        (["tune", "--params", "{file}"], "f0: 1\nf0_g: 0.1\n", "f0 or f0_g, not both"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, yaml_text, named):
@@ -187,6 +204,28 @@ def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, yaml_text, name
     assert named in run_error(capsys, *argv)
 
 
+def test_options_change_the_files_system(capsys, tmp_path):
+    # the file is a whole system (its force in g converted with its own g); --g changes g only
+    path = write(tmp_path, "f0_g: 0.05\ng: 10\n")
+    params = run_json(capsys, "tune", "--method", "den_hartog", "--params", path)["params"]
+    assert params["g"] == 10 and params["f0"] == pytest.approx(0.5)
+    argv = ("tune", "--method", "den_hartog", "--params", path, "--g", "9.81")
+    params = run_json(capsys, *argv)["params"]
+    assert params["g"] == 9.81 and params["f0"] == pytest.approx(0.5)
+    params = run_json(capsys, *argv, "--f0-g", "0.05")["params"]
+    assert params["f0"] == pytest.approx(0.05 * 9.81)
+
+
+def test_help_shows_each_fields_unit(capsys):
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["tune", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--n-eta N_ETA absorber damping C_eta/(2m), 1/s (0.18)" in text
+    assert "--omega0 OMEGA0 carrier frequency sqrt(k/M), rad/s (1.3)" in text
+    assert "--f0-g F0_G force per carrier mass in units of g (0.03)" in text
+
+
+@pytest.mark.slow
 def test_module_entry_point():
     result = subprocess.run(
         [sys.executable, "-m", "bva_lib", "tune", "--json"],

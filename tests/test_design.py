@@ -29,6 +29,7 @@ def test_a_lighter_ball_material_needs_a_bigger_ball():
     assert concrete.ball_radius == pytest.approx(steel.ball_radius * (7850 / 2400) ** (1 / 3))
 
 
+@pytest.mark.slow
 def test_detachment_is_reported_and_bad_input_refused():
     strong = size_absorber(dataclasses.replace(PAPER, f0=0.1 * 9.81), 1.0e5)
     assert not strong.in_contact and math.isnan(strong.friction_needed)
@@ -38,3 +39,21 @@ def test_detachment_is_reported_and_bad_input_refused():
         size_absorber(PAPER, 1.0e5, density=0.0)
     with pytest.raises(ValueError, match="nu must be > 0"):
         size_absorber(dataclasses.replace(PAPER, nu=0.0), 1.0e5)
+
+
+@pytest.mark.parametrize(
+    ("options", "named"),
+    [
+        ({"carrier_mass": True}, "carrier_mass must be a real number"),
+        ({"carrier_mass": math.inf}, "carrier_mass = inf is out of range"),
+        ({"density": "steel"}, "density must be a real number (density > 0 kg/m^3)"),
+        ({"band": (1.5, 1.0)}, "band must be (low, high) with 0 < low < high rad/s"),
+        ({"band": (0.0, 1.0)}, "band must be (low, high)"),
+        ({"n_omega": 0}, "n_omega = 0 is out of range: need n_omega >= 1"),
+        ({"n_omega": 12.5}, "n_omega must be an integer"),
+    ],
+)
+def test_bad_input_is_named(options, named):
+    with pytest.raises(ValueError) as error:
+        size_absorber(PAPER, **({"carrier_mass": 1.0e5} | options))
+    assert named in str(error.value)

@@ -33,6 +33,7 @@ def test_starts_at_the_papers_system(explorer):
     assert explorer.nonlinear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_moving_a_slider_updates_figure_and_numbers(explorer):
     explorer.reset()
     before = dict(explorer.results)
@@ -53,6 +54,7 @@ def test_moving_a_slider_updates_figure_and_numbers(explorer):
     )
 
 
+@pytest.mark.slow
 def test_the_linear_view_updates_within_0_3_s(explorer):
     explorer.auto_nonlinear.value = False
     try:
@@ -138,6 +140,7 @@ def test_reset_returns_every_slider_to_the_start(explorer):
 
 
 @pytest.mark.parametrize("method", ["graphical", "minimax"])
+@pytest.mark.slow
 def test_tune_sets_the_chosen_optimum(explorer, method):
     explorer.set_params(rbar=3.5, n_eta=0.4)
     explorer.method.value = method
@@ -149,6 +152,7 @@ def test_tune_sets_the_chosen_optimum(explorer, method):
     explorer.reset()
 
 
+@pytest.mark.slow
 def test_leaving_the_domain_is_reported_not_drawn(explorer):
     explorer.set_params(f0=0.06 * 9.81)
     assert explorer.results["nonlinear_valid"] is False
@@ -156,6 +160,7 @@ def test_leaving_the_domain_is_reported_not_drawn(explorer):
     explorer.reset()
 
 
+@pytest.mark.slow
 def test_tuning_without_a_ball_says_why(explorer):
     explorer.set_params(nu=0.0)
     explorer.tune_button.click()
@@ -179,3 +184,9 @@ def test_bad_input_is_refused_with_the_parameter_named(explorer):
         explorer.set_params(g=1.0)
     with pytest.raises(TypeError, match="params"):
         Explorer({"nu": 0.05})
+    with pytest.raises(ValueError, match="nu must be a real number"):
+        explorer.set_params(nu=True)
+    with pytest.raises(ValueError, match="n_linear = 5 is out of range: need n_linear >= 10"):
+        Explorer(n_linear=5)
+    with pytest.raises(ValueError, match="n_nonlinear must be an integer >= 5"):
+        Explorer(n_nonlinear=20.0)

@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 from bva_lib import PAPER, Params, accelerations, rhs
-from bva_lib.studies.steady import _scalar_rhs
+from bva_lib.system.model import scalar_rhs
 
 OTHER = Params(omega0=2.3, nu=0.17, n_x=0.07, f0=0.9, rbar=0.8, n_eta=0.4, g=9.80665)
 
@@ -86,7 +86,8 @@ def test_integrators_scalar_right_hand_side_is_the_model():
     # the fast scalar right-hand side used by simulate and steady_state
     t, y, omega = random_states(50, seed=2)
     for k in range(50):
-        fast = _scalar_rhs(OTHER, omega[k])(t[k], y[:, k])
+        x_dd, eta_dd, _, _ = scalar_rhs(OTHER, omega[k])(t[k], y[:, k])
+        fast = [y[1, k], x_dd, y[3, k], eta_dd]
         np.testing.assert_allclose(fast, rhs(t[k], y[:, k], OTHER, omega[k]), rtol=1e-13)
 
 

@@ -112,14 +112,51 @@ def test_failing_notebook_stops_and_publishes_nothing(build_book, tmp_path):
 def test_injected_parameters_run_and_are_collapsed(build_book, tmp_path):
     source = ROOT / "notebooks" / "02_linear_afc.ipynb"
     before = source.read_text()
+    parameters = {"system": {"nu": 0.1}, "n_points": 201}
     (path,) = build_book.execute_notebooks(
-        tmp_path / "out", notebooks=[source], parameters={"nu": 0.1, "n_points": 201}, quiet=True
+        tmp_path / "out", notebooks=[source], parameters=parameters, quiet=True
     )
     cells = load(path)["cells"]
     injected = [c for c in cells if "injected-parameters" in c["metadata"].get("tags", [])]
     assert len(injected) == 1 and "hide-cell" in injected[0]["metadata"]["tags"]
-    assert "nu = 0.1" in "".join(injected[0]["source"])
+    assert 'system = {"nu": 0.1}' in "".join(injected[0]["source"])
+    outputs = [o for c in cells for o in c.get("outputs", []) if "text/plain" in o.get("data", {})]
+    assert any("nu=0.1," in "".join(o["data"]["text/plain"]) for o in outputs)  # Params(...)
     assert source.read_text() == before
+
+
+SYSTEM_NOTEBOOKS = [name for name in EXPECTED if name != "01_model"]  # 01: symbols, PAPER only
+
+
+def code_source(name):
+    cells = load(ROOT / "notebooks" / f"{name}.ipynb")["cells"]
+    return ["".join(c["source"]) for c in cells if c["cell_type"] == "code"]
+
+
+@pytest.mark.parametrize("name", SYSTEM_NOTEBOOKS)
+def test_notebook_takes_its_system_as_overrides_of_the_paper(name):
+    cells = load(ROOT / "notebooks" / f"{name}.ipynb")["cells"]
+    (parameters,) = [c for c in cells if "parameters" in c["metadata"].get("tags", [])]
+    assert re.search(r"^system = \{\}", "".join(parameters["source"]), flags=re.M)
+    code = "\n".join(code_source(name))
+    assert "bva_lib.system_from(system)" in code
+    # the paper's values are written once, in the library: no notebook rebuilds the system
+    # or decides by itself whether it is the paper's
+    for retyped in ("Params(", "== bva_lib.PAPER", "PAPER ==", "omega == 1.36", "9.81"):
+        assert retyped not in code, f"{name}: {retyped!r}"
+
+
+def test_no_notebook_builds_a_markdown_table_by_hand():
+    for name in EXPECTED:
+        for source in code_source(name):
+            assert "|---" not in source and "Markdown(" not in source, name
+
+
+def test_the_build_script_passes_only_the_system(build_book):
+    system = {"omega0": 2.0, "f0_g": 0.02}
+    for path in SOURCES:
+        expected = {"system": system} if path.stem in SYSTEM_NOTEBOOKS else {}
+        assert build_book.notebook_parameters(path, system) == expected, path.stem
 
 
 def test_built_book_has_every_page_with_figures(built_site):

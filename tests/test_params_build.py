@@ -1,5 +1,7 @@
 """The whole book rerun for another structure: make book PARAMS=file.yaml."""
 
+import ast
+import json
 import re
 import subprocess
 import sys
@@ -69,3 +71,29 @@ def test_a_second_complete_site_with_its_own_numbers(mast_site, built_site):
 def test_the_default_book_is_untouched_by_a_parameter_build(mast_site):
     assert (mast_site / "index.html").is_file()
     assert default_book_state() == BEFORE
+
+
+def test_every_system_notebook_receives_only_the_file_s_system(mast_site):
+    from bva_lib.system.params import read_params_file
+
+    for path in sorted((mast_site.parent / "executed").glob("*.ipynb")):
+        cells = json.loads(path.read_text())["cells"]
+        injected = [c for c in cells if "injected-parameters" in c["metadata"].get("tags", [])]
+        if path.stem == "01_model":  # no system parameter: run as it is
+            assert not injected
+            continue
+        (cell,) = injected
+        tree = ast.parse("".join(cell["source"]))
+        names = [target.id for node in tree.body for target in node.targets]
+        assert names == ["system"], (path.stem, names)
+        assert ast.literal_eval(tree.body[0].value) == read_params_file(MAST), path.stem
+
+
+def test_the_notebooks_derive_the_forcing_frequency_from_the_system(mast_site):
+    import bva_lib
+    from bva_lib.system.params import load_params
+
+    omega2 = bva_lib.fixed_point_frequencies(load_params(MAST))[1]
+    for name in ("04_friction_time", "06_contact_reaction", "11_sliding"):
+        page = (mast_site / "executed" / f"{name}.html").read_text()
+        assert f"omega = {omega2:.7f} rad/s" in page, name

@@ -17,7 +17,8 @@ from bva_lib import (
     steady_state,
 )
 from bva_lib.studies.backbone import ball_amplitude_at_frequency
-from bva_lib.studies.response import HarmonicBalance, continuation
+from bva_lib.studies.response import BallHarmonicBalance as HarmonicBalance
+from bva_lib.studies.response import branch as continuation
 
 # a lightly damped absorber whose response folds over near omega = 1.11 rad/s
 FOLDING = dataclasses.replace(PAPER, n_eta=0.03, f0=0.02 * 9.81)
@@ -70,7 +71,9 @@ def test_harmonic_balance_jacobian_by_finite_differences():
 @pytest.mark.parametrize(("params", "omega"), [(PAPER, 1.3641441), (OTHER, 2.0)])
 def test_floquet_multipliers_against_integrated_monodromy(params, omega):
     hb = HarmonicBalance(params)
-    z, _ = hb.solve(omega, hb.linear_guess(omega))
+    solved = hb.solve(omega, hb.linear_guess(omega))
+    assert solved.success, solved.message
+    z = solved.x
     orbit = hb.orbit(z, omega)
     # the state at phase 0 from the Fourier series, then the flow's Jacobian by finite differences
     cx, ce = z[: hb.nc], z[hb.nc :]
@@ -92,6 +95,7 @@ def test_floquet_multipliers_against_integrated_monodromy(params, omega):
 def test_folds_are_followed_and_the_middle_branch_is_unstable():
     hb = HarmonicBalance(FOLDING)
     branch = continuation(hb, 1.0, 1.3)
+    assert branch.success and branch.status == "completed", branch.message
     assert len(branch.folds) == 2
     low, high = sorted(branch.folds)
     inside = (branch.omega > low) & (branch.omega < high)
@@ -130,7 +134,11 @@ def test_leaving_the_domain_is_reported():
     strong = dataclasses.replace(PAPER, f0=0.1 * 9.81)
     response = frequency_response(strong, [1.0, 1.3641441])
     assert response.valid.tolist() == [True, False]
+    assert response.status.tolist() == ["ok", "detached"]
+    assert response.left_domain.tolist() == [False, True] and not response.solver_failed.any()
+    assert "detaches" in response.messages[1]
     assert math.isnan(response.mu_max[1]) and np.isfinite(response.mu_max[0])
+    assert math.isnan(response.x_amplitude[1])  # no number where the model does not hold
 
 
 @pytest.mark.parametrize("bad", [[], [1.0, -1.0], [1.0, math.nan]])

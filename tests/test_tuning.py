@@ -65,6 +65,7 @@ def test_equal_height_rbar_other_systems(params):
 
 
 @pytest.mark.parametrize("params", SYSTEMS)
+@pytest.mark.slow
 def test_equal_height_n_eta_other_systems(params):
     rbar = equal_height_rbar(params)
     roots = equal_height_n_eta(params, rbar=rbar)

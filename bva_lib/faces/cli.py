@@ -27,24 +27,16 @@ import sys
 import numpy as np
 import yaml
 
-from ..studies.design import DENSITIES, size_absorber
+from ..studies.design import DENSITIES, DENSITY_UNIT, AbsorberDesign, size_absorber
 from ..studies.optimal import METHODS, tune
 from ..studies.response import frequency_response
 from ..studies.steady import simulate, steady_state
-from ..system.params import FILE_KEYS, FORCE_KEYS, PAPER, Params, force_from_g, read_params_file
+from ..system import validation
+from ..system.params import FILE_KEYS, PAPER, field_info, load_params, system_from, units
 
 __all__ = ["main", "build_parser", "system_from_args", "to_json"]
 
 PROG = "bva"
-UNITS = {
-    "omega0": "rad/s",
-    "nu": "",
-    "n_x": "1/s",
-    "f0": "m/s^2",
-    "rbar": "m",
-    "n_eta": "1/s",
-    "g": "m/s^2",
-}
 
 
 class UsageError(Exception):
@@ -61,61 +53,33 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-# ---------------------------------------------------------------------------- option types
-
-
-def _positive_float(text):
-    """An argparse type: a finite float > 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
-    return value
-
-
-def _positive_int(text):
-    """An argparse type: an integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
-    return value
-
-
 # ---------------------------------------------------------------------------- the parser
 
 
 def _system_options():
-    """The parent parser holding the system options shared by every subcommand."""
+    """The parent parser holding the system options shared by every subcommand.
+
+    One option per field of :class:`~bva_lib.Params`, its help text from the field's
+    description and unit; the force also as ``--f0-g``, a multiple of g.
+    """
     common = _Parser(add_help=False)
     group = common.add_argument_group("system (default: the paper's system bva_lib.PAPER)")
-    p = PAPER
     group.add_argument(
         "--params",
         metavar="FILE.yaml",
         help=f"YAML mapping of system fields ({', '.join(FILE_KEYS)}); "
         "the options below override it",
     )
-    group.add_argument("--omega0", type=float, help=f"carrier frequency, rad/s ({p.omega0:g})")
-    group.add_argument("--nu", type=float, help=f"mass ratio m/M ({p.nu:g})")
-    group.add_argument("--n-x", dest="n_x", type=float, help=f"carrier damping, 1/s ({p.n_x:g})")
-    force = group.add_mutually_exclusive_group()
-    force.add_argument("--f0", type=float, help=f"force per carrier mass, m/s^2 ({p.f0:g})")
-    force.add_argument(
-        "--f0-g",
-        dest="f0_g",
-        type=float,
-        help=f"force per carrier mass in units of g ({p.f0 / p.g:g})",
-    )
-    group.add_argument("--rbar", type=float, help=f"R - r, m ({p.rbar:g})")
-    group.add_argument(
-        "--n-eta", dest="n_eta", type=float, help=f"absorber damping, 1/s ({p.n_eta:g})"
-    )
-    group.add_argument("--g", type=float, help=f"gravitational acceleration, m/s^2 ({p.g:g})")
+    for name in units():
+        info = field_info(name)
+        unit = f", {info.unit}" if info.unit else ""
+        text = f"{info.description}{unit} ({getattr(PAPER, name):g})"
+        option = "--" + name.replace("_", "-")
+        container = group.add_mutually_exclusive_group() if name == "f0" else group
+        container.add_argument(option, dest=name, type=float, help=text)
+        if name == "f0":
+            text = f"force per carrier mass in units of g ({PAPER.f0 / PAPER.g:g})"
+            container.add_argument("--f0-g", dest="f0_g", type=float, help=text)
     common.add_argument("--json", action="store_true", help="print one JSON document")
     return common
 
@@ -137,15 +101,13 @@ def _add_simulate(subparsers, common):
     parser = subparsers.add_parser(
         "simulate", parents=[common], help="integrate the nonlinear model from rest"
     )
-    parser.add_argument(
-        "--omega", type=_positive_float, required=True, help="forcing frequency, rad/s"
-    )
-    parser.add_argument("--t-end", type=_positive_float, help="end time, s")
+    parser.add_argument("--omega", type=float, required=True, help="forcing frequency, rad/s")
+    parser.add_argument("--t-end", type=float, help="end time, s")
     parser.add_argument(
         "--samples-per-period",
-        type=_positive_int,
+        type=int,
         default=None,
-        help="output samples per forcing period (default 100)",
+        help="output samples per forcing period (>= 2, default 100)",
     )
     parser.add_argument(
         "--steady", action="store_true", help="find the steady state reached from rest instead"
@@ -158,14 +120,12 @@ def _add_sweep(subparsers, common):
         "sweep", parents=[common], help="nonlinear frequency response reached from rest"
     )
     parser.add_argument(
-        "--omega-min", type=_positive_float, help="lowest frequency, rad/s (default 0.8 omega0)"
+        "--omega-min", type=float, help="lowest frequency, rad/s (default 0.8 omega0)"
     )
     parser.add_argument(
-        "--omega-max", type=_positive_float, help="highest frequency, rad/s (default 1.25 omega0)"
+        "--omega-max", type=float, help="highest frequency, rad/s (default 1.25 omega0)"
     )
-    parser.add_argument(
-        "--n", type=_positive_int, default=46, help="number of frequencies (default 46)"
-    )
+    parser.add_argument("--n", type=int, default=46, help="number of frequencies (default 46)")
     parser.set_defaults(handler=run_sweep)
 
 
@@ -174,10 +134,10 @@ def _add_design(subparsers, common):
         "design", parents=[common], help="size the ball and cavity for a real carrier"
     )
     parser.add_argument(
-        "--mass", type=_positive_float, required=True, help="modal mass M of the carrier, kg"
+        "--mass", type=float, required=True, help="modal mass M of the carrier, kg"
     )
     material = parser.add_mutually_exclusive_group()
-    material.add_argument("--density", type=_positive_float, help="ball density, kg/m^3")
+    material.add_argument("--density", type=float, help=f"ball density, {DENSITY_UNIT}")
     material.add_argument(
         "--material", choices=sorted(DENSITIES), help="ball material (default: steel)"
     )
@@ -203,19 +163,13 @@ def build_parser():
 # ---------------------------------------------------------------------------- the system
 
 
-def _merge(*layers):
-    """Merge value layers, later ones winning; a force in a layer replaces any earlier force."""
-    merged = {}
-    for layer in layers:
-        if any(key in layer for key in FORCE_KEYS):
-            for key in FORCE_KEYS:
-                merged.pop(key, None)
-        merged.update(layer)
-    return merged
-
-
 def system_from_args(args):
     """The :class:`~bva_lib.Params` given by the paper's defaults, ``--params`` and the options.
+
+    The file is read by :func:`~bva_lib.system.params.load_params` (missing keys keep the
+    paper's values), and the options given change that system by
+    :func:`~bva_lib.system.params.system_from`. A force is converted from a multiple of g
+    with the g of its own layer, so ``--g`` alone changes g and keeps f0 in m/s^2.
 
     Parameters
     ----------
@@ -231,14 +185,9 @@ def system_from_args(args):
     ValueError
         For an unreadable or invalid file or a value out of its range.
     """
-    from_file = read_params_file(args.params) if args.params is not None else {}
-    from_options = {key: getattr(args, key) for key in FILE_KEYS if getattr(args, key) is not None}
-    values = _merge(from_file, from_options)
-    f0_g = values.pop("f0_g", None)
-    params = Params(**(PAPER.as_dict() | values))
-    if f0_g is not None:
-        params = dataclasses.replace(params, f0=force_from_g(f0_g, params.g))
-    return params
+    base = load_params(args.params) if args.params is not None else PAPER
+    options = {key: getattr(args, key) for key in FILE_KEYS if getattr(args, key) is not None}
+    return system_from(options, base)
 
 
 # ---------------------------------------------------------------------------- subcommands
@@ -283,11 +232,12 @@ def _run_trajectory(args, params):
     """``bva simulate``: one trajectory from rest up to ``--t-end``."""
     if args.t_end is None:
         raise ValueError("simulate needs --t-end T (or --steady)")
+    validation.real("--t-end", args.t_end, low=0.0, low_open=True, unit="s")
     options = {}
     if args.samples_per_period is not None:
-        if args.samples_per_period < 2:
-            raise ValueError("--samples-per-period must be >= 2")
-        options["samples_per_period"] = args.samples_per_period
+        options["samples_per_period"] = validation.count(
+            "--samples-per-period", args.samples_per_period, minimum=2
+        )
     run = simulate(params, args.omega, args.t_end, **options)
     quantities = [
         ("omega", args.omega, "rad/s"),
@@ -335,6 +285,7 @@ def run_simulate(args, params):
     (dict, str)
         The quantities by name and their table.
     """
+    validation.real("--omega", args.omega, low=0.0, low_open=True, unit="rad/s")
     quantities = _run_steady(args, params) if args.steady else _run_trajectory(args, params)
     return {name: value for name, value, _ in quantities}, format_quantities(quantities)
 
@@ -358,30 +309,17 @@ def run_sweep(args, params):
     (dict, str)
         The columns as arrays by name and the table, one row per frequency.
     """
+    n = validation.count("--n", args.n, minimum=1)
     low = args.omega_min if args.omega_min is not None else 0.8 * params.omega0
     high = args.omega_max if args.omega_max is not None else 1.25 * params.omega0
-    if args.n > 1 and not low < high:
-        raise ValueError(f"need --omega-min < --omega-max, got {low:g} and {high:g} rad/s")
-    response = frequency_response(params, np.linspace(low, high, args.n))
+    low = validation.real("--omega-min", low, low=0.0, low_open=True, unit="rad/s")
+    high = validation.real("--omega-max", high, low=0.0, low_open=True, unit="rad/s")
+    if n > 1:
+        validation.band("(--omega-min, --omega-max)", (low, high))
+    response = frequency_response(params, np.linspace(low, high, n))
     columns = {key: getattr(response, key) for key, _ in SWEEP_COLUMNS}
     rows = [dict(zip(columns, row, strict=True)) for row in zip(*columns.values(), strict=True)]
     return columns, format_table(SWEEP_COLUMNS, rows)
-
-
-DESIGN_UNITS = {
-    "carrier_mass": "kg",
-    "ball_mass": "kg",
-    "ball_radius": "m",
-    "cavity_radius": "m",
-    "damper_coefficient": "N s/m",
-    "carrier_amplitude": "m",
-    "ball_angle": "rad",
-    "ball_excursion": "m",
-    "friction_needed": "",
-    "normal_min": "m g",
-    "in_contact": "",
-    "omega_band": "rad/s",
-}
 
 
 def run_design(args, params):
@@ -393,16 +331,21 @@ def run_design(args, params):
         The material, density, the :class:`~bva_lib.studies.design.AbsorberDesign` fields and
         their ``units``, and the table.
     """
+    mass = validation.real("--mass", args.mass, low=0.0, low_open=True, unit="kg")
     if args.density is not None:
-        material, density = "custom", args.density
+        material = "custom"
+        density = validation.real(
+            "--density", args.density, low=0.0, low_open=True, unit=DENSITY_UNIT
+        )
     else:
         material = args.material or "steel"
         density = DENSITIES[material]
-    design = dataclasses.asdict(size_absorber(params, args.mass, density=density))
-    quantities = [("material", material, ""), ("density", density, "kg/m^3")]
-    quantities += [(name, value, DESIGN_UNITS[name]) for name, value in design.items()]
+    design = dataclasses.asdict(size_absorber(params, mass, density=density))
+    design_units = {"density": DENSITY_UNIT} | units(AbsorberDesign)
+    quantities = [("material", material, ""), ("density", density, DENSITY_UNIT)]
+    quantities += [(name, value, design_units[name]) for name, value in design.items()]
     document = {name: value for name, value, _ in quantities}
-    document["units"] = {"density": "kg/m^3"} | DESIGN_UNITS
+    document["units"] = design_units
     return document, format_quantities(quantities)
 
 
@@ -467,7 +410,8 @@ def format_quantities(quantities):
 
 def _system_line(params):
     """One line naming the system used."""
-    parts = [f"{key} = {value:g} {UNITS[key]}".rstrip() for key, value in params.as_dict().items()]
+    unit = units()
+    parts = [f"{key} = {value:g} {unit[key]}".rstrip() for key, value in params.as_dict().items()]
     return "system: " + ", ".join(parts)
 
 

@@ -8,13 +8,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .tables import markdown_table
+
 __all__ = [
     "PaperValue",
     "PAPER_VALUES",
     "Comparison",
     "compare",
     "comparison_table",
-    "glue_comparisons",
+    "glue_items",
 ]
 
 
@@ -97,34 +99,53 @@ def compare(key, ours):
 
 
 def comparison_table(comparisons):
-    """A Markdown table: quantity, where, paper, ours, relative difference, agreement."""
-    lines = [
-        "| quantity | where | paper | this book | relative difference "
-        "| agrees at printed precision |",
-        "|---|---|---:|---:|---:|:---:|",
-    ]
+    """The comparisons as a table: quantity, where, paper, ours, relative difference, agreement.
+
+    Returns
+    -------
+    MarkdownTable
+        Shows as a table when it ends a notebook cell; ``str()`` is the Markdown.
+    """
+    rows = []
     for c in comparisons:
         unit = f" {c.paper.unit}" if c.paper.unit else ""
         ours = np.format_float_positional(c.ours, precision=c.paper.decimals + 3, trim="-")
-        lines.append(
-            f"| {c.paper.description} | {c.paper.where} | {c.paper.value}{unit} | {ours}{unit} "
-            f"| {c.relative_difference:+.2e} | {'yes' if c.agrees else '**no**'} |"
+        rows.append(
+            (
+                c.paper.description,
+                c.paper.where,
+                f"{c.paper.value}{unit}",
+                f"{ours}{unit}",
+                f"{c.relative_difference:+.2e}",
+                "yes" if c.agrees else "**no**",
+            )
         )
-    return "\n".join(lines)
+    headers = ["quantity", "where", "paper", "this book", "relative difference",
+               "agrees at printed precision"]  # fmt: skip
+    return markdown_table(rows, headers, align=[None, None, "r", "r", "r", "c"])
 
 
-def glue_comparisons(comparisons, prefix="paper"):
-    """Glue comparisons (not displayed) for the book's page of results, ``book/results.md``.
+def glue_items(comparisons, prefix="paper"):
+    """The (name, value) pairs to glue for the book's page of results, ``book/results.md``.
 
-    For each comparison of the paper's value ``key`` three values are glued:
+    For each comparison of the paper's value ``key`` three pairs:
     ``{prefix}_{key}`` (ours, float), ``{prefix}_{key}_diff`` (relative difference,
     float) and ``{prefix}_{key}_agrees`` ("yes" or "no" at the printed precision).
-    Needs a notebook run by the book (myst_nb's ``glue``).
-    """
-    from myst_nb import glue
+    A notebook glues them itself::
 
+        for name, value in glue_items(comparisons):
+            myst_nb.glue(name, value, display=False)
+
+    Returns
+    -------
+    list of (str, float or str)
+    """
+    items = []
     for c in comparisons:
         name = f"{prefix}_{c.paper.key}"
-        glue(name, c.ours, display=False)
-        glue(f"{name}_diff", c.relative_difference, display=False)
-        glue(f"{name}_agrees", "yes" if c.agrees else "no", display=False)
+        items += [
+            (name, c.ours),
+            (f"{name}_diff", c.relative_difference),
+            (f"{name}_agrees", "yes" if c.agrees else "no"),
+        ]
+    return items

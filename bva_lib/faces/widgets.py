@@ -27,6 +27,7 @@ import dataclasses
 import io
 import math
 import time
+from typing import NamedTuple
 
 import ipywidgets as widgets
 import matplotlib as mpl
@@ -35,26 +36,60 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..studies.linear import linear_amplitude, linear_peaks
-from ..studies.optimal import METHODS, tune
+from ..studies.optimal import METHODS, peak_amplitude, tune
 from ..studies.response import frequency_response
-from ..system.params import PAPER, G, Params
+from ..system import validation
+from ..system.params import PAPER, G, Params, units
 from .plots import BOOK_STYLE, COLORS
 
-__all__ = ["Explorer", "SLIDERS", "slider_range"]
+__all__ = ["Explorer", "Slider", "SLIDERS", "slider_range", "slider_unit"]
 
-# Slider for each Params field: label, unit, number format, and the range as
-# (factor of the start value for the lower end, factor for the upper end, least upper end).
+
+class Slider(NamedTuple):
+    """How the explorer shows one field of :class:`~bva_lib.Params` (its unit is the field's).
+
+    Attributes
+    ----------
+    label : str
+        The symbol shown before the unit.
+    fmt : str
+        Number format of the readout.
+    low_factor, high_factor : float
+        The range's ends as factors of the start value.
+    least_high : float
+        The least upper end (so that a start value of 0 still gets a range).
+    """
+
+    label: str
+    fmt: str
+    low_factor: float
+    high_factor: float
+    least_high: float
+
+
 SLIDERS = {
-    "nu": ("ν = m/M", "", ".3f", (0.0, 4.0, 0.2)),
-    "omega0": ("ω₀", "rad/s", ".3f", (0.25, 2.5, 0.0)),
-    "n_x": ("n_x", "1/s", ".3f", (0.0, 4.0, 0.2)),
-    "f0": ("F̄₀ = F₀/M", "m/s²", ".4f", (0.0, 3.0, 0.1 * G)),
-    "rbar": ("R̄ = R − r", "m", ".3f", (0.1, 3.0, 0.0)),
-    "n_eta": ("n_η", "1/s", ".3f", (0.0, 4.0, 1.0)),
+    "nu": Slider("ν = m/M", ".3f", 0.0, 4.0, 0.2),
+    "omega0": Slider("ω₀", ".3f", 0.25, 2.5, 0.0),
+    "n_x": Slider("n_x", ".3f", 0.0, 4.0, 0.2),
+    "f0": Slider("F̄₀ = F₀/M", ".4f", 0.0, 3.0, 0.1 * G),
+    "rbar": Slider("R̄ = R − r", ".3f", 0.1, 3.0, 0.0),
+    "n_eta": Slider("n_η", ".3f", 0.0, 4.0, 1.0),
 }
+"""One slider per field of :class:`~bva_lib.Params` except ``g``."""
 
 N_STEPS = 400  # slider steps over its range
 NONLINEAR_RESULTS = ("nonlinear_peak", "mu_max", "nonlinear_valid")
+
+
+def slider_unit(name):
+    """The unit of the field ``name`` as the slider shows it (``m/s^2`` as ``m/s²``)."""
+    return units()[name].replace("^2", "²")
+
+
+def _description(name):
+    """The slider's label with the field's unit."""
+    label, unit = SLIDERS[name].label, slider_unit(name)
+    return f"{label} ({unit})" if unit else label
 
 
 def slider_range(name, start):
@@ -63,9 +98,9 @@ def slider_range(name, start):
     The range always holds ``start``; fields that must stay positive (``omega0``,
     ``rbar``) have a positive lower end.
     """
-    low_factor, high_factor, least_high = SLIDERS[name][3]
-    high = max(high_factor * start, least_high)
-    low = low_factor * start
+    slider = SLIDERS[name]
+    high = max(slider.high_factor * start, slider.least_high)
+    low = slider.low_factor * start
     return low, high, (high - low) / N_STEPS
 
 
@@ -109,15 +144,19 @@ def _number(value, unit, decimals=4):
 def _largest_peak(params):
     """(omega, amplitude) of the largest linear maximum; amplitude inf for an undamped mode.
 
-    With no force (f0 = 0) every amplitude is zero: (omega0, 0.0).
+    The amplitude is :func:`~bva_lib.studies.optimal.peak_amplitude` (what the tuning
+    minimises), its frequency that of the same maximum among
+    :func:`~bva_lib.studies.linear.linear_peaks`. With no force (f0 = 0) every amplitude
+    is zero: (omega0, 0.0).
     """
     if params.f0 == 0:
         return params.omega0, 0.0
     try:
-        top = max(linear_peaks(params), key=lambda peak: peak.amplitude)
+        amplitude = peak_amplitude(params)
     except ValueError:  # an undamped mode: the AFC is unbounded
         return math.nan, math.inf
-    return top.omega, top.amplitude
+    omega = next(peak.omega for peak in linear_peaks(params) if peak.amplitude == amplitude)
+    return omega, amplitude
 
 
 class Explorer:
@@ -152,22 +191,21 @@ class Explorer:
     def __init__(self, params=PAPER, *, n_linear=600, n_nonlinear=49, auto_nonlinear=True):
         if not isinstance(params, Params):
             raise TypeError(f"params must be a bva_lib.Params, got {type(params).__name__}")
-        if n_linear < 10 or n_nonlinear < 5:
-            raise ValueError("n_linear must be >= 10 and n_nonlinear >= 5")
+        self.n_linear = validation.count("n_linear", n_linear, minimum=10)
+        self.n_nonlinear = validation.count("n_nonlinear", n_nonlinear, minimum=5)
         self.start = params
-        self.n_linear, self.n_nonlinear = int(n_linear), int(n_nonlinear)
         self.results, self.timings = {}, {}
         self._holding = False
         self.sliders = {}
-        for name, (label, unit, fmt, _) in SLIDERS.items():
+        for name, slider in SLIDERS.items():
             low, high, step = slider_range(name, getattr(params, name))
             self.sliders[name] = widgets.FloatSlider(
                 value=getattr(params, name),
                 min=low,
                 max=high,
                 step=step,
-                description=f"{label} ({unit})" if unit else label,
-                readout_format=fmt,
+                description=_description(name),
+                readout_format=slider.fmt,
                 continuous_update=False,
                 style={"description_width": "9em"},
                 layout=widgets.Layout(width="32em"),
@@ -233,18 +271,17 @@ class Explorer:
         ValueError
             For an unknown field or a value outside that slider's range.
         """
+        unit, checked = units(), {}
         for name, value in values.items():
             if name not in self.sliders:
                 raise ValueError(f"unknown parameter {name!r}; sliders: {', '.join(self.sliders)}")
             slider = self.sliders[name]
-            if not slider.min <= value <= slider.max:
-                raise ValueError(
-                    f"{name} = {value!r} is outside the slider's range "
-                    f"[{slider.min:g}, {slider.max:g}]"
-                )
+            checked[name] = validation.real(
+                name, value, low=slider.min, high=slider.max, unit=unit[name]
+            )
         self._holding = True
         try:
-            for name, value in values.items():
+            for name, value in checked.items():
                 self.sliders[name].value = value
         finally:
             self._holding = False

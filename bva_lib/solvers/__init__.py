@@ -1,0 +1,13 @@
+"""Solvers that know nothing of the ball: each takes equations and returns a result
+object with a ``status`` and a ``message``, in the manner of SciPy's ``OdeResult``.
+
+- :mod:`~bva_lib.solvers.integrate`: :func:`scipy.integrate.solve_ivp` with terminal
+  domain events;
+- :mod:`~bva_lib.solvers.newton`: Newton's method on a residual with its Jacobian;
+- :mod:`~bva_lib.solvers.harmonic_balance`: the Fourier-Galerkin (AFT) residual of a
+  second-order system M(q) q'' = f(t, q, q') and its derivatives;
+- :mod:`~bva_lib.solvers.continuation`: pseudo-arclength continuation of any residual
+  in one parameter;
+- :mod:`~bva_lib.solvers.floquet`: monodromy matrix and Floquet multipliers of a
+  periodic linear system by a fourth-order Magnus integrator.
+"""

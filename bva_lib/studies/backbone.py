@@ -15,6 +15,8 @@ model when it swings far.
 import numpy as np
 from scipy.special import ellipk
 
+from ..system import validation
+
 __all__ = ["ball_free_frequency", "ball_amplitude_at_frequency"]
 
 
@@ -33,9 +35,9 @@ def ball_free_frequency(params, eta_amplitude):
     float or ndarray
         pi omega_abs / (2 K(sin^2(eta_amplitude / 2))), rad/s; omega_abs at zero amplitude.
     """
-    a = np.asarray(eta_amplitude, dtype=float)
-    if np.any(~np.isfinite(a)) or np.any(a < 0) or np.any(a >= np.pi):
-        raise ValueError("eta_amplitude must satisfy 0 <= eta_amplitude < pi rad")
+    a = validation.reals(
+        "eta_amplitude", eta_amplitude, low=0.0, high=np.pi, high_open=True, unit="rad"
+    )
     frequency = np.pi * params.omega_abs / (2 * ellipk(np.sin(a / 2) ** 2))
     return float(frequency) if frequency.ndim == 0 else frequency
 

@@ -12,17 +12,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..system import validation
+from ..system.params import quantity
 from .response import frequency_response
 
-__all__ = ["AbsorberDesign", "size_absorber", "DENSITIES"]
+__all__ = ["AbsorberDesign", "size_absorber", "DENSITIES", "DENSITY_UNIT"]
+
+DENSITY_UNIT = "kg/m^3"
 
 DENSITIES = {"steel": 7850.0, "cast iron": 7200.0, "concrete": 2400.0, "lead": 11340.0}
-"""Typical densities of ball materials, kg/m^3."""
+"""Typical densities of ball materials, kg/m^3 (:data:`DENSITY_UNIT`)."""
 
 
 @dataclass(frozen=True)
 class AbsorberDesign:
     """A sized absorber and its predicted behaviour at the design force.
+
+    Each field's unit is its metadata: ``bva_lib.system.params.units(AbsorberDesign)``.
 
     Attributes
     ----------
@@ -49,18 +55,18 @@ class AbsorberDesign:
         The band examined, rad/s.
     """
 
-    carrier_mass: float
-    ball_mass: float
-    ball_radius: float
-    cavity_radius: float
-    damper_coefficient: float
-    carrier_amplitude: float
-    ball_angle: float
-    ball_excursion: float
-    friction_needed: float
-    normal_min: float
-    in_contact: bool
-    omega_band: tuple
+    carrier_mass: float = quantity("kg", "modal mass M of the carrier")
+    ball_mass: float = quantity("kg", "ball mass m = nu M")
+    ball_radius: float = quantity("m", "ball radius r")
+    cavity_radius: float = quantity("m", "cavity radius R = rbar + r")
+    damper_coefficient: float = quantity("N s/m", "damper coefficient C_eta = 2 n_eta m")
+    carrier_amplitude: float = quantity("m", "largest carrier amplitude over the band")
+    ball_angle: float = quantity("rad", "largest ball swing eta over the band")
+    ball_excursion: float = quantity("m", "largest ball travel in the cavity rbar sin(eta)")
+    friction_needed: float = quantity("", "largest friction coefficient pure rolling needs")
+    normal_min: float = quantity("m g", "smallest normal reaction over the band")
+    in_contact: bool = quantity("", "the ball stays in contact below the equator")
+    omega_band: tuple = quantity("rad/s", "the band examined")
 
 
 def size_absorber(params, carrier_mass, density=DENSITIES["steel"], band=None, n_omega=121):
@@ -83,21 +89,21 @@ def size_absorber(params, carrier_mass, density=DENSITIES["steel"], band=None, n
     -------
     AbsorberDesign
     """
-    for name, value in (("carrier_mass", carrier_mass), ("density", density)):
-        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    if params.nu <= 0:
-        raise ValueError("size_absorber needs an absorber: Params.nu must be > 0")
-    low, high = band if band is not None else (0.7 * params.omega0, 1.4 * params.omega0)
-    if not 0 < low < high:
-        raise ValueError(f"band must be (low, high) with 0 < low < high rad/s, got {band!r}")
+    carrier_mass = validation.real("carrier_mass", carrier_mass, low=0.0, low_open=True, unit="kg")
+    density = validation.real("density", density, low=0.0, low_open=True, unit=DENSITY_UNIT)
+    validation.absorber("size_absorber", params)
+    if band is None:
+        low, high = 0.7 * params.omega0, 1.4 * params.omega0
+    else:
+        low, high = validation.band("band", band)
+    n_omega = validation.count("n_omega", n_omega, minimum=1)
     ball_mass = params.nu * carrier_mass
     radius = (3 * ball_mass / (4 * math.pi * density)) ** (1 / 3)
-    response = frequency_response(params, np.linspace(low, high, int(n_omega)))
+    response = frequency_response(params, np.linspace(low, high, n_omega))
     in_contact = bool(response.valid.all())
     angle = float(np.nanmax(response.eta_amplitude))
     return AbsorberDesign(
-        carrier_mass=float(carrier_mass),
+        carrier_mass=carrier_mass,
         ball_mass=ball_mass,
         ball_radius=radius,
         cavity_radius=params.rbar + radius,
@@ -108,5 +114,5 @@ def size_absorber(params, carrier_mass, density=DENSITIES["steel"], band=None, n
         friction_needed=float(np.nanmax(response.mu_max)) if in_contact else math.nan,
         normal_min=float(np.nanmin(response.normal_min)),
         in_contact=in_contact,
-        omega_band=(float(low), float(high)),
+        omega_band=(low, high),
     )

@@ -8,13 +8,17 @@ amplitudes ``X``, ``E`` (``x = Im(X e^{i omega t})``)::
     omega^2 X + (g - 1.4 rbar omega^2 + 2 i n_eta rbar omega) E = 0
 
 :func:`linear_amplitude` evaluates the paper's closed form (5.1);
-:func:`linear_response` solves the 2x2 system above directly.
+:func:`linear_response` solves (K - omega^2 M + i omega C) q = f0 b directly, with
+the matrices of :func:`bva_lib.system.model.linearisation` (the one definition).
 """
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.polynomial import Polynomial
+
+from ..system.model import linearisation
 
 __all__ = [
     "afc_terms",
@@ -22,6 +26,8 @@ __all__ = [
     "linear_response",
     "linear_peaks",
     "LinearPeak",
+    "bare_carrier",
+    "bare_peak",
 ]
 
 
@@ -103,14 +109,10 @@ def linear_response(params, omega):
         Ball angle amplitude, rad, in the same convention.
     """
     w = _check_omega(omega)
-    p = params
-    matrix = np.empty(w.shape + (2, 2), dtype=complex)
-    matrix[..., 0, 0] = p.omega0**2 - (1 + p.nu) * w**2 + 2j * p.n_x * w
-    matrix[..., 0, 1] = p.nu * p.rbar * w**2
-    matrix[..., 1, 0] = w**2
-    matrix[..., 1, 1] = p.g - 1.4 * p.rbar * w**2 + 2j * p.n_eta * p.rbar * w
-    load = np.zeros(w.shape + (2, 1), dtype=complex)
-    load[..., 0, 0] = p.f0
+    mass, damping, stiffness, load_vector = linearisation(params)
+    w_ = w[..., None, None]
+    matrix = stiffness - w_**2 * mass + 1j * w_ * damping
+    load = np.broadcast_to((params.f0 * load_vector)[:, None], w.shape + (2, 1)).astype(complex)
     solution = np.linalg.solve(matrix, load)[..., 0]
     x_amp, eta_amp = solution[..., 0], solution[..., 1]
     if np.ndim(omega) == 0:
@@ -205,3 +207,27 @@ def linear_peaks(params):
         omega = float(np.sqrt(s))
         peaks.append(LinearPeak(omega, linear_amplitude(params, omega)))
     return sorted(peaks, key=lambda q: q.omega)
+
+
+def bare_carrier(params):
+    """The same carrier without the ball (``nu = 0``), for the "without absorber" curves."""
+    return dataclasses.replace(params, nu=0.0)
+
+
+def bare_peak(params):
+    """The resonance peak of the carrier without the ball, from the linear AFC.
+
+    Returns
+    -------
+    LinearPeak
+        Frequency (rad/s) and amplitude (m) of the single maximum.
+
+    Raises
+    ------
+    ValueError
+        If ``n_x`` is 0 (the bare carrier's peak is unbounded) or ``f0`` is 0 (no peak).
+    """
+    peaks = linear_peaks(bare_carrier(params))
+    if not peaks:
+        raise ValueError("bare_peak: f0 = 0, the carrier does not move")
+    return peaks[0]

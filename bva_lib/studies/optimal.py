@@ -26,6 +26,8 @@ import numpy as np
 from scipy.linalg import solve_continuous_lyapunov
 from scipy.optimize import minimize
 
+from ..system import validation
+from ..system.model import linearisation
 from .linear import linear_peaks
 from .tuning import equal_height_n_eta, equal_height_rbar
 
@@ -148,18 +150,18 @@ def peak_amplitude(params):
 
 
 def _state_space(params):
-    """First-order form dy/dt = A y + B w of the linearised system, y = (x, eta, x', eta')."""
-    p = params
-    mass = np.array([[1 + p.nu, -p.nu * p.rbar], [1.0, -1.4 * p.rbar]])
-    damping = np.array([[2 * p.n_x, 0.0], [0.0, -2 * p.n_eta * p.rbar]])
-    stiffness = np.array([[p.omega0**2, 0.0], [0.0, -p.g]])
+    """First-order form dy/dt = A y + B w of the linearised system, y = (x, eta, x', eta').
+
+    From the matrices of :func:`bva_lib.system.model.linearisation`.
+    """
+    mass, damping, stiffness, load = linearisation(params)
     inverse = np.linalg.inv(mass)
     a = np.zeros((4, 4))
     a[:2, 2:] = np.eye(2)
     a[2:, :2] = -inverse @ stiffness
     a[2:, 2:] = -inverse @ damping
     b = np.zeros((4, 1))
-    b[2:, 0] = inverse @ np.array([1.0, 0.0])
+    b[2:, 0] = inverse @ load
     return a, b
 
 
@@ -247,10 +249,8 @@ def tune(params, method="minimax"):
     -------
     TuningResult
     """
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}; got {method!r}")
-    if params.nu <= 0:
-        raise ValueError("tuning needs an absorber: Params.nu must be > 0")
+    validation.choice("method", method, METHODS)
+    validation.absorber("tuning", params)
     if method == "graphical":
         return _result(params, *_graphical(params), method)
     if method in ("den_hartog", "nishihara_asami", "ioi_ikeda"):

@@ -1,35 +1,44 @@
-"""Periodic steady states computed directly: harmonic balance, continuation, Floquet stability.
+"""Periodic steady states of the ball absorber computed directly, and its frequency response.
 
-A T-periodic solution (T = 2 pi / omega) is written as truncated Fourier series in
-the phase tau = omega t,
-
-    x(tau)   = c_x[0] + sum_k c_x[2k-1] cos(k tau) + c_x[2k] sin(k tau),   k = 1..H
-    eta(tau) = the same with c_eta,
-
-and the residuals of the equations of motion (4.13)-(4.14), evaluated at N
-equally spaced phases (alternating frequency-time, AFT), are projected back onto
-the same harmonics (Galerkin). Newton's method solves the projected equations;
-pseudo-arclength continuation in omega follows the solution curve through folds,
-so stable and unstable parts of the branch are both found. Stability comes from
-the Floquet multipliers: the eigenvalues of the monodromy matrix of the
-equations linearised about the orbit, computed with a fourth-order Magnus
-integrator.
+The study layer over the generic solvers: :class:`BallHarmonicBalance` gives the
+harmonic balance (:mod:`bva_lib.solvers.harmonic_balance`) the ball's residual
+and partial derivatives from the one definition in :mod:`bva_lib.system.model`,
+starts it from the linear response, and describes an orbit (amplitudes, the
+friction rolling needs, the normal reaction, Floquet stability by
+:mod:`bva_lib.solvers.floquet`). :func:`branch` follows the periodic orbits in
+omega by pseudo-arclength continuation (:mod:`bva_lib.solvers.continuation`),
+and :func:`frequency_response` reads the response reached from rest off that
+curve, frequency by frequency, saying why a frequency has no numbers: the ball
+left the model's domain, or a solver failed.
 """
 
 import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
+
+from ..solvers.continuation import continuation as follow
+from ..solvers.floquet import floquet
+from ..solvers.harmonic_balance import HarmonicBalance
+from ..system import model, validation
+from ..system.contact import required_friction
+from .linear import linear_response
 
 __all__ = [
-    "HarmonicBalance",
+    "BallHarmonicBalance",
     "PeriodicOrbit",
-    "Branch",
+    "ResponseBranch",
+    "branch",
     "continuation",
     "FrequencyResponse",
     "frequency_response",
+    "OK",
+    "EQUATOR",
+    "DETACHED",
+    "SOLVER_FAILED",
 ]
+
+OK, EQUATOR, DETACHED, SOLVER_FAILED = "ok", "equator", "detached", "solver_failed"
 
 
 @dataclass(frozen=True)
@@ -73,8 +82,12 @@ class PeriodicOrbit:
     residual: float
 
 
-class HarmonicBalance:
-    """Harmonic-balance discretisation of the nonlinear model for one parameter set.
+class BallHarmonicBalance(HarmonicBalance):
+    """Harmonic balance of the rolling ball model for one parameter set.
+
+    The residual and its partial derivatives come from
+    :func:`bva_lib.system.model.residual` and :func:`~bva_lib.system.model.residual_partials`
+    with the forcing written in the phase tau = omega t.
 
     Parameters
     ----------
@@ -90,103 +103,21 @@ class HarmonicBalance:
     """
 
     def __init__(self, params, harmonics=10, samples=None, fine=512, magnus_steps=64):
-        if int(harmonics) < 1:
-            raise ValueError(f"harmonics must be >= 1, got {harmonics!r}")
+        harmonics = validation.count("harmonics", harmonics, 1)
         self.params = params
-        self.H = int(harmonics)
-        self.nc = 2 * self.H + 1
-        self.N = int(samples) if samples is not None else 4 * self.H
-        if self.N < self.nc:
-            raise ValueError(f"samples must be >= 2 harmonics + 1 = {self.nc}, got {self.N}")
-        tau = 2 * np.pi * np.arange(self.N) / self.N
-        self.E = self.basis(tau)
-        self.P = np.linalg.pinv(self.E)  # Galerkin projection onto the harmonics
-        k = np.arange(1, self.H + 1)
-        d = np.zeros((self.nc, self.nc))
-        d[2 * k, 2 * k - 1] = -k  # d/dtau cos(k tau) = -k sin(k tau)
-        d[2 * k - 1, 2 * k] = k  # d/dtau sin(k tau) = k cos(k tau)
-        self.D = d
-        self.ED, self.EDD = self.E @ d, self.E @ d @ d
-        self._stack = np.stack([self.E, self.ED, self.EDD])
-        self.forcing = params.f0 * np.sin(tau)
+
+        def residual(phase, q, qd, qdd):
+            return model.residual(params, phase, q, qd, qdd, 1.0)
+
+        def partials(phase, q, qd, qdd):
+            return model.residual_partials(params, phase, q, qd, qdd, 1.0)
+
+        super().__init__(residual, partials, 2, harmonics, samples, scale=max(params.f0, 1e-6))
         self.fine_tau = 2 * np.pi * np.arange(fine) / fine
-        self.fine_E = self.basis(self.fine_tau)
-        self.fine_ED, self.fine_EDD = self.fine_E @ d, self.fine_E @ d @ d
-        self.magnus_steps = int(magnus_steps)
-        h = 2 * np.pi / self.magnus_steps
-        mid = h * (np.arange(self.magnus_steps) + 0.5)
-        offset = h / (2 * np.sqrt(3))
-        self._gauss = [self.basis(mid - offset), self.basis(mid + offset)]
-        self._gauss_tau = [mid - offset, mid + offset]
+        self.magnus_steps = validation.count("magnus_steps", magnus_steps, 2)
 
-    def basis(self, tau):
-        """Values of 1, cos tau, sin tau, ..., cos H tau, sin H tau at phases ``tau``."""
-        tau = np.asarray(tau, dtype=float)
-        k = np.arange(1, self.H + 1)
-        out = np.empty(tau.shape + (self.nc,))
-        out[..., 0] = 1.0
-        out[..., 1::2] = np.cos(np.multiply.outer(tau, k))
-        out[..., 2::2] = np.sin(np.multiply.outer(tau, k))
-        return out
-
-    # -- the residual and its derivatives -------------------------------------------------
-    def _signals(self, z, omega, E, ED, EDD):
-        cx, ce = z[: self.nc], z[self.nc :]
-        x, xd, xdd = E @ cx, omega * (ED @ cx), omega**2 * (EDD @ cx)
-        e, ed, edd = E @ ce, omega * (ED @ ce), omega**2 * (EDD @ ce)
-        return x, xd, xdd, e, ed, edd
-
-    def residual(self, z, omega, jacobian=False):
-        """Projected residual R(z, omega) of (4.13)-(4.14); optionally dR/dz and dR/domega."""
-        p = self.params
-        x, xd, xdd, e, ed, edd = self._signals(z, omega, self.E, self.ED, self.EDD)
-        s, c = np.sin(e), np.cos(e)
-        nr = p.nu * p.rbar
-        r1 = (
-            (1 + p.nu) * xdd
-            - nr * c * edd
-            + nr * s * ed**2
-            + 2 * p.n_x * xd
-            + p.omega0**2 * x
-            - self.forcing
-        )
-        r2 = c * xdd - 1.4 * p.rbar * edd - 2 * p.n_eta * p.rbar * ed - p.g * s
-        R = np.concatenate([self.P @ r1, self.P @ r2])
-        if not jacobian:
-            return R
-        # partial derivatives of the two residuals with respect to the signals
-        # (x, x', x'') and (eta, eta', eta''), shape (equation, variable, order, phase)
-        w, w2 = omega, omega**2
-        zero, one = np.zeros_like(x), np.ones_like(x)
-        d = np.array(
-            [
-                [
-                    [p.omega0**2 * one, 2 * p.n_x * one, (1 + p.nu) * one],
-                    [nr * s * edd + nr * c * ed**2, 2 * nr * s * ed, -nr * c],
-                ],
-                [
-                    [zero, zero, c],
-                    [-s * xdd - p.g * c, -2 * p.n_eta * p.rbar * one, -1.4 * p.rbar * one],
-                ],
-            ]
-        )
-        weights = d * np.array([1.0, w, w2])[:, None]  # chain rule: x' = omega dx/dtau, ...
-        blocks = self.P @ np.einsum("evkn,knc->evnc", weights, self._stack)
-        J = blocks.transpose(0, 2, 1, 3).reshape(2 * self.nc, 2 * self.nc)
-        cx, ce = z[: self.nc], z[self.nc :]
-        derivatives = [(self.ED @ cx, self.EDD @ cx), (self.ED @ ce, self.EDD @ ce)]
-        rate = sum(
-            d[:, v, 1] * first + 2 * w * d[:, v, 2] * second
-            for v, (first, second) in enumerate(derivatives)
-        )
-        dR = (self.P @ rate.T).T.reshape(-1)
-        return R, J, dR
-
-    # -- solving ----------------------------------------------------------------------------
     def linear_guess(self, omega):
         """Coefficients of the linearised steady state (a good start far from folds)."""
-        from .linear import linear_response
-
         x_amp, eta_amp = linear_response(self.params, omega)
         z = np.zeros(2 * self.nc)
         # Im(A e^{i tau}) = Re(A) sin tau + Im(A) cos tau
@@ -194,105 +125,36 @@ class HarmonicBalance:
         z[self.nc + 1], z[self.nc + 2] = eta_amp.imag, eta_amp.real
         return z
 
-    def solve(self, omega, z0, tol=1e-12, max_iter=30):
-        """Newton's method at fixed ``omega`` from ``z0``.
+    def floquet(self, z, omega):
+        """Floquet multipliers of the orbit (fourth-order Magnus, ``magnus_steps`` steps)."""
+        result = floquet(self.variational_generator(z, omega), 2 * np.pi / omega,
+                         self.magnus_steps)  # fmt: skip
+        return result.multipliers
 
-        Converged when the largest projected residual is below ``tol`` times the
-        force amplitude ``f0`` (m/s^2).
-
-        Returns
-        -------
-        z : ndarray or None
-            The coefficients, or None if Newton did not converge.
-        iterations : int
-            Jacobian evaluations used.
-        """
-        z = np.array(z0, dtype=float)
-        limit = tol * max(self.params.f0, 1e-6)
-        for iteration in range(max_iter + 1):
-            if np.max(np.abs(self.residual(z, omega))) < limit:
-                return z, iteration
-            if iteration == max_iter:
-                break
-            R, J, _ = self.residual(z, omega, jacobian=True)
-            z -= np.linalg.solve(J, R)
-            if not np.all(np.isfinite(z)):
-                break
-        return None, max_iter
-
-    # -- describing an orbit ------------------------------------------------------------------
     def orbit(self, z, omega):
         """Describe the orbit with coefficients ``z``: extremes, friction, reaction, stability."""
-        from ..system.contact import normal_reaction, required_friction
-
         p = self.params
-        x, xd, xdd, e, ed, edd = self._signals(z, omega, self.fine_E, self.fine_ED, self.fine_EDD)
-        normal = normal_reaction(p, e, ed, xdd)
+        (x, e), (xd, ed), (xdd, edd) = self.signals(z, omega, self.fine_tau)
+        normal, _ = model.contact_forces(p, (x, e), (xd, ed), (xdd, edd))
         eta_max = float(np.max(np.abs(e)))
         normal_min = _refined_min(normal)
         valid = bool(eta_max < np.pi / 2 and normal_min > 0)
         mu_max = -_refined_min(-required_friction(p, e, ed, edd)) if valid else math.nan
-        multipliers = self.floquet(z, omega)
-        residual = float(np.linalg.norm(self.residual(z, omega)))
+        stability = floquet(self.variational_generator(z, omega), 2 * np.pi / omega,
+                            self.magnus_steps)  # fmt: skip
         return PeriodicOrbit(
             omega=float(omega),
-            coefficients=z.reshape(2, self.nc).copy(),
+            coefficients=self.coefficients(z).copy(),
             x_amplitude=(-_refined_min(-x) - _refined_min(x)) / 2,
             eta_amplitude=(-_refined_min(-e) - _refined_min(e)) / 2,
             eta_max=eta_max,
             mu_max=float(mu_max),
             normal_min=normal_min,
             valid=valid,
-            multipliers=multipliers,
-            stable=bool(np.max(np.abs(multipliers)) < 1.0),
-            residual=residual,
+            multipliers=stability.multipliers,
+            stable=stability.stable,
+            residual=float(np.linalg.norm(self.residual(z, omega))),
         )
-
-    def floquet(self, z, omega):
-        """Floquet multipliers of the orbit (fourth-order Magnus, ``magnus_steps`` steps)."""
-        p = self.params
-        generators = []
-        for E_g in self._gauss:
-            ED_g, EDD_g = E_g @ self.D, E_g @ self.D @ self.D
-            x, xd, xdd, e, ed, edd = self._signals(z, omega, E_g, ED_g, EDD_g)
-            s, c = np.sin(e), np.cos(e)
-            nr = p.nu * p.rbar
-            n = len(x)
-            # residual r(q, q', q'') = 0; accelerations a = -(dr/dq'')^-1 dr/d(q, q')
-            m = np.empty((n, 2, 2))
-            m[:, 0, 0], m[:, 0, 1] = 1 + p.nu, -nr * c
-            m[:, 1, 0], m[:, 1, 1] = c, -1.4 * p.rbar
-            k = np.zeros((n, 2, 4))  # columns: x, x', eta, eta'
-            k[:, 0, 0], k[:, 0, 1] = p.omega0**2, 2 * p.n_x
-            k[:, 0, 2], k[:, 0, 3] = nr * s * edd + nr * c * ed**2, 2 * nr * s * ed
-            k[:, 1, 2], k[:, 1, 3] = -s * xdd - p.g * c, -2 * p.n_eta * p.rbar
-            da = -np.linalg.solve(m, k)
-            a = np.zeros((n, 4, 4))
-            a[:, 0, 1] = a[:, 2, 3] = 1.0
-            a[:, 1, :], a[:, 3, :] = da[:, 0, :], da[:, 1, :]
-            generators.append(a)
-        h = 2 * np.pi / omega / self.magnus_steps  # time step, s
-        a1, a2 = generators
-        commutator = a2 @ a1 - a1 @ a2
-        steps = _expm_small(h / 2 * (a1 + a2) + np.sqrt(3) * h**2 / 12 * commutator)
-        while len(steps) > 1:  # ordered product, later steps on the left
-            if len(steps) % 2:
-                steps = np.concatenate([steps, np.eye(4)[None]])
-            steps = steps[1::2] @ steps[0::2]
-        return np.linalg.eigvals(steps[0])
-
-
-def _expm_small(a, terms=12):
-    """Matrix exponentials of a stack of small matrices (norm well below 1) by Taylor series."""
-    norm = float(np.max(np.abs(a).sum(axis=-1)))
-    squarings = max(0, math.ceil(math.log2(norm / 0.25))) if norm > 0.25 else 0
-    a = a / 2**squarings
-    result = np.broadcast_to(np.eye(a.shape[-1]), a.shape).copy()
-    for k in range(terms, 0, -1):  # Horner: I + a/1 (I + a/2 (I + ...))
-        result = np.eye(a.shape[-1]) + (a @ result) / k
-    for _ in range(squarings):
-        result = result @ result
-    return result
 
 
 def _refined_min(values):
@@ -307,8 +169,8 @@ def _refined_min(values):
 
 
 @dataclass(frozen=True)
-class Branch:
-    """A solution curve from :func:`continuation`.
+class ResponseBranch:
+    """A curve of periodic orbits in omega, from :func:`branch`.
 
     Attributes
     ----------
@@ -319,11 +181,16 @@ class Branch:
     tangents : ndarray, shape (n, 2 (2H+1) + 1)
         Unit tangents of the curve in (z, omega).
     x_amplitude : ndarray
-        Half peak-to-peak carrier displacement along the curve, m.
+        Half peak-to-peak carrier displacement along the curve, m (NaN unless described).
     stable : ndarray of bool
-        Floquet stability along the curve.
+        Floquet stability along the curve (False unless described).
     folds : ndarray
         Frequencies of the fold (turning) points, rad/s.
+    status : str
+        How the continuation ended: ``"completed"``, ``"min_step"``, ``"max_points"`` or
+        ``"start_failed"`` (see :class:`bva_lib.solvers.continuation.Branch`).
+    message : str
+        A sentence on how it ended.
     """
 
     omega: np.ndarray
@@ -332,95 +199,56 @@ class Branch:
     x_amplitude: np.ndarray
     stable: np.ndarray
     folds: np.ndarray
+    status: str
+    message: str
+
+    @property
+    def success(self):
+        """True when the curve was followed over the whole range asked for."""
+        return self.status == "completed"
 
 
-def continuation(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-5,
-                 max_points=5000, describe=True):  # fmt: skip
-    """Pseudo-arclength continuation of periodic orbits in omega.
+def branch(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-5,
+           max_points=5000, describe=True, max_iter=10):  # fmt: skip
+    """The periodic orbits of ``hb`` from ``omega_start`` (from the linear solution there) on.
 
     Parameters
     ----------
-    hb : HarmonicBalance
+    hb : BallHarmonicBalance
     omega_start, omega_stop : float
-        The curve is followed from ``omega_start`` (started from the linear
-        solution there) until omega passes ``omega_stop``, rad/s.
+        The curve is followed until omega passes ``omega_stop``, rad/s.
     step, max_step, min_step : float
         Initial, largest and smallest arclength steps (in the scaled variables).
     max_points : int
         Stop after this many points.
     describe : bool
         Compute amplitudes and stability at every point (slower).
+    max_iter : int
+        Corrector iterations per step.
 
     Returns
     -------
-    Branch
+    ResponseBranch
+        Its ``status`` and ``message`` say whether the range was covered.
     """
-    direction = 1.0 if omega_stop > omega_start else -1.0
-    z, _ = hb.solve(omega_start, hb.linear_guess(omega_start))
-    if z is None:
-        raise RuntimeError(f"no periodic solution found at omega = {omega_start}")
-    u = np.append(z, omega_start)
-    _, J, dR = hb.residual(z, omega_start, jacobian=True)
-    start = np.zeros(len(u))
-    start[-1] = direction
-    tangent = _tangent(np.hstack([J, dR[:, None]]), start)
-    points, tangents = [u], [tangent]
-    h = step
-    while len(points) < max_points:
-        corrected, iterations, jacobian = _correct(hb, u + h * tangent, tangent)
-        if corrected is None:
-            h /= 2
-            if h < min_step:
-                break
-            continue
-        u, tangent = corrected, _tangent(jacobian, tangent)
-        points.append(u)
-        tangents.append(tangent)
-        h = min(max_step, h * (2.0 if iterations <= 2 else 1.3 if iterations <= 4 else 0.6))
-        if direction * (u[-1] - omega_stop) > 0:
-            break
-    u_all = np.array(points)
-    omegas = u_all[:, -1]
-    turning = np.flatnonzero(np.diff(np.sign(np.diff(omegas))) != 0) + 1
-    amplitudes = np.full(len(u_all), np.nan)
-    stable = np.zeros(len(u_all), dtype=bool)
-    if describe:
-        for i, point in enumerate(u_all):
+    curve = follow(
+        hb.continuation_residual, hb.linear_guess(omega_start), omega_start, omega_stop,
+        step=step, max_step=max_step, min_step=min_step, max_points=max_points,
+        max_iter=max_iter, start_tol=1e-12 * hb.scale,
+    )  # fmt: skip
+    amplitudes = np.full(len(curve.u), np.nan)
+    stable = np.zeros(len(curve.u), dtype=bool)
+    if describe and curve.status != "start_failed":
+        for i, point in enumerate(curve.u):
             orbit = hb.orbit(point[:-1], point[-1])
             amplitudes[i], stable[i] = orbit.x_amplitude, orbit.stable
-    return Branch(omegas, u_all[:, :-1], np.array(tangents), amplitudes, stable, omegas[turning])
+    return ResponseBranch(
+        omega=curve.parameter, z=curve.z, tangents=curve.tangents, x_amplitude=amplitudes,
+        stable=stable, folds=curve.folds, status=curve.status, message=curve.message,
+    )  # fmt: skip
 
 
-def _tangent(jacobian, previous):
-    """Unit tangent of the solution curve, oriented like ``previous``.
-
-    Solves the bordered system [dR/dz dR/domega; previous^T] v = (0, ..., 0, 1), with
-    ``jacobian`` = [dR/dz dR/domega] at the point.
-    """
-    A = np.vstack([jacobian, previous[None, :]])
-    rhs = np.zeros(len(previous))
-    rhs[-1] = 1.0
-    v = np.linalg.solve(A, rhs)
-    return v / np.linalg.norm(v)
-
-
-def _correct(hb, predicted, tangent, tol=1e-9, max_iter=10):
-    """Newton's method on R(z, omega) = 0 and tangent . (u - predicted) = 0.
-
-    Returns the solution (or None), the iterations and the Jacobian [dR/dz, dR/domega]
-    of the last iteration (reused for the next tangent).
-    """
-    u = predicted.copy()
-    for iteration in range(1, max_iter + 1):
-        R, J, dR = hb.residual(u[:-1], u[-1], jacobian=True)
-        jacobian = np.hstack([J, dR[:, None]])
-        A = np.vstack([jacobian, tangent[None, :]])
-        b = np.append(-R, -tangent @ (u - predicted))
-        step = lu_solve(lu_factor(A), b)
-        u += step
-        if np.max(np.abs(step)) < tol * max(1.0, np.max(np.abs(u))):
-            return u, iteration, jacobian
-    return None, max_iter, None
+continuation = branch  # the name the book's chapters have used
 
 
 @dataclass(frozen=True)
@@ -432,21 +260,26 @@ class FrequencyResponse:
     omega : ndarray
         Forcing frequencies, rad/s.
     x_amplitude, eta_amplitude : ndarray
-        Half peak-to-peak carrier displacement (m) and ball angle (rad).
+        Half peak-to-peak carrier displacement (m) and ball angle (rad); NaN where
+        ``status`` is not ``"ok"``.
     mu_max : ndarray
-        Largest friction ratio needed for rolling; NaN where ``valid`` is False.
+        Largest friction ratio needed for rolling; NaN where ``status`` is not ``"ok"``.
     normal_min : ndarray
         Smallest normal reaction per ball weight.
     stable : ndarray of bool
         The selected periodic orbit is stable (Floquet).
-    valid : ndarray of bool
-        The motion stays inside the model's domain (|eta| < pi/2, R_N > 0),
-        including the transient from rest where the orbit comes close to a limit.
+    status : ndarray of str
+        Per frequency: ``"ok"``; ``"equator"`` or ``"detached"`` (the ball leaves the
+        model's domain, on the orbit or in the transient from rest); or
+        ``"solver_failed"`` (no periodic solution was found there: a numerical
+        failure, not a property of the motion).
+    messages : list of str
+        One sentence per frequency on its outcome.
     coexisting : ndarray of bool
         Other periodic solutions exist at this frequency on the computed branch.
     orbits : list of list of PeriodicOrbit
         Every periodic solution found at each frequency (stable and unstable).
-    branch : Branch
+    branch : ResponseBranch
         The continuation curve the solutions were taken from.
     """
 
@@ -456,10 +289,43 @@ class FrequencyResponse:
     mu_max: np.ndarray
     normal_min: np.ndarray
     stable: np.ndarray
-    valid: np.ndarray
+    status: np.ndarray
+    messages: list
     coexisting: np.ndarray
     orbits: list
-    branch: Branch
+    branch: ResponseBranch
+
+    @property
+    def valid(self):
+        """Per frequency: numbers inside the model's domain (``status == "ok"``)."""
+        return self.status == OK
+
+    @property
+    def left_domain(self):
+        """Per frequency: the ball leaves the model's domain (equator or detachment)."""
+        return (self.status == EQUATOR) | (self.status == DETACHED)
+
+    @property
+    def solver_failed(self):
+        """Per frequency: no solution was found (a numerical failure)."""
+        return self.status == SOLVER_FAILED
+
+    @property
+    def message(self):
+        """One sentence on the whole sweep."""
+        counts = {k: int(np.sum(self.status == k)) for k in (OK, EQUATOR, DETACHED,
+                                                              SOLVER_FAILED)}  # fmt: skip
+        parts = [f"{counts[OK]} of {len(self.omega)} frequencies solved"]
+        if counts[EQUATOR] or counts[DETACHED]:
+            parts.append(
+                f"the ball leaves the model's domain at {counts[EQUATOR] + counts[DETACHED]} "
+                f"(equator {counts[EQUATOR]}, detachment {counts[DETACHED]})"
+            )
+        if counts[SOLVER_FAILED]:
+            parts.append(f"the solver failed at {counts[SOLVER_FAILED]}")
+        if not self.branch.success:
+            parts.append(f"continuation: {self.branch.message}")
+        return "; ".join(parts)
 
 
 # Orbits this close to the model's limits are checked by integrating from rest,
@@ -493,21 +359,38 @@ def _hermite_guess(branch, j, omega):
     return (h00 * u0 + h10 * t0 + h01 * u1 + h11 * t1)[:-1]
 
 
-def _orbits_at(hb, branch, omega):
-    """All solutions of the branch at ``omega``: Newton from each crossing segment."""
-    w = branch.omega
-    found = []
+def _orbits_at(hb, curve, omega, max_iter=30):
+    """All solutions of the curve at ``omega``: Newton from each crossing segment.
+
+    Returns the orbits and the messages of the Newton solves that failed.
+    """
+    w = curve.omega
+    found, failures = [], []
     for j in np.flatnonzero((w[:-1] - omega) * (w[1:] - omega) <= 0):
-        z, _ = hb.solve(omega, _hermite_guess(branch, j, omega))
-        if z is None:
+        solved = hb.solve(omega, _hermite_guess(curve, j, omega), max_iter=max_iter)
+        if not solved.success:
+            failures.append(solved.message)
             continue
+        z = solved.x
         if any(np.max(np.abs(z - other)) < 1e-7 * max(1.0, np.max(np.abs(z))) for other in found):
             continue
         found.append(z)
-    return [hb.orbit(z, omega) for z in found]
+    return [hb.orbit(z, omega) for z in found], failures
 
 
-def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, **steady_options):
+def _orbit_status(orbit):
+    if orbit.valid:
+        return OK, f"periodic orbit at {orbit.omega:.6g} rad/s"
+    if orbit.eta_max >= np.pi / 2:
+        return EQUATOR, f"the orbit at {orbit.omega:.6g} rad/s reaches the cavity's equator"
+    return DETACHED, (
+        f"the orbit at {orbit.omega:.6g} rad/s has a normal reaction down to "
+        f"{orbit.normal_min:.3g} m g: the ball detaches"
+    )
+
+
+def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max_iter=30,
+                       **steady_options):  # fmt: skip
     """Periodic response reached from rest at each frequency, by harmonic balance.
 
     The solution curve is followed by pseudo-arclength continuation from well
@@ -529,6 +412,10 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, **s
     check_from_rest : bool
         Settle ambiguous or marginal frequencies by integration from rest (default).
         Without it the stable orbit of largest amplitude is taken.
+    max_iter : int
+        Newton iterations allowed at each frequency (the continuation keeps its own);
+        a small value makes the solver fail on purpose, which the result then reports
+        as ``"solver_failed"``.
     **steady_options
         Passed to :func:`bva_lib.steady_state` for those checks (default
         ``max_periods=800``; a motion that has not settled by then, such as a
@@ -537,27 +424,37 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, **s
     Returns
     -------
     FrequencyResponse
+        ``status`` and ``messages`` say, per frequency, whether the numbers exist and
+        if not, why.
     """
     from .steady import steady_state
 
     steady_options = {"max_periods": 800} | steady_options
-    omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    if omega.size == 0 or not np.all(np.isfinite(omega)) or np.any(omega <= 0):
-        raise ValueError("omega must be a non-empty array of finite frequencies > 0 rad/s")
-    hb = HarmonicBalance(params, harmonics=harmonics)
+    omega = validation.frequencies("omega", omega)
+    max_iter = validation.count("max_iter", max_iter, 1)
+    hb = BallHarmonicBalance(params, harmonics=harmonics)
     # follow the curve from well below to well above the resonances, where the response is
     # small and unique, so every fold in between is passed
     resonances = (params.omega0, params.omega_abs)
     low = min(float(omega.min()) * 0.98, 0.7 * min(resonances))
     high = max(float(omega.max()) * 1.02, 1.4 * max(resonances))
-    branch = continuation(hb, low, high, describe=False)
+    curve = branch(hb, low, high, describe=False)
     columns = {k: np.full(omega.shape, np.nan) for k in ("x", "eta", "mu", "normal")}
     stable = np.zeros(omega.shape, dtype=bool)
-    valid = np.zeros(omega.shape, dtype=bool)
+    status = np.full(omega.shape, SOLVER_FAILED, dtype=object)
+    messages = [""] * len(omega)
     coexisting = np.zeros(omega.shape, dtype=bool)
     all_orbits = []
+
+    def record(i, source, sentence):
+        columns["x"][i], columns["eta"][i] = source.x_amplitude, source.eta_amplitude
+        columns["mu"][i], columns["normal"][i] = source.mu_max, source.normal_min
+        status[i], messages[i] = OK, sentence
+
     for i, w in enumerate(omega):
-        orbits = _orbits_at(hb, branch, w)
+        orbits, failures = [], [curve.message]
+        if curve.status != "start_failed":
+            orbits, failures = _orbits_at(hb, curve, w, max_iter)
         all_orbits.append(orbits)
         coexisting[i] = len(orbits) > 1
         candidates = [o for o in orbits if o.stable]
@@ -568,26 +465,34 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, **s
         if check_from_rest and (chosen is None or marginal):
             reached = steady_state(params, w, **steady_options)
             if not reached.valid:
-                stable[i] = True
-                continue  # left the domain on the way: no numbers
+                mapped = SOLVER_FAILED if reached.solver_failed else reached.status
+                status[i], messages[i] = mapped, f"from rest at {w:.6g} rad/s: {reached.message}"
+                continue  # no orbit to call stable: status says why
             if orbits:
                 chosen = min(orbits, key=lambda o: abs(o.x_amplitude - reached.x_amplitude))
                 if abs(chosen.x_amplitude - reached.x_amplitude) > 1e-4 * reached.x_amplitude:
                     chosen = None  # reached a state off the branch: report the integration
             if chosen is None:
-                columns["x"][i], columns["eta"][i] = reached.x_amplitude, reached.eta_amplitude
-                columns["mu"][i], columns["normal"][i] = reached.mu_max, reached.normal_min
-                stable[i], valid[i] = reached.converged, True
+                record(i, reached, f"from rest at {w:.6g} rad/s: {reached.message}")
+                stable[i] = reached.converged
                 continue
         elif chosen is None:
             pool = candidates or orbits
             if not pool:
+                reasons = "; ".join(failures) or (
+                    f"the continuation did not reach this frequency ({curve.message})"
+                )
+                messages[i] = f"no periodic solution found at {w:.6g} rad/s: {reasons}"
                 continue
             chosen = max(pool, key=lambda o: o.x_amplitude)
-        columns["x"][i], columns["eta"][i] = chosen.x_amplitude, chosen.eta_amplitude
-        columns["mu"][i], columns["normal"][i] = chosen.mu_max, chosen.normal_min
-        stable[i], valid[i] = chosen.stable, chosen.valid
+        state, sentence = _orbit_status(chosen)
+        if state == OK:
+            record(i, chosen, sentence)
+        else:
+            status[i], messages[i] = state, sentence
+        stable[i] = chosen.stable
     return FrequencyResponse(
-        omega, columns["x"], columns["eta"], columns["mu"], columns["normal"],
-        stable, valid, coexisting, all_orbits, branch,
+        omega=omega, x_amplitude=columns["x"], eta_amplitude=columns["eta"],
+        mu_max=columns["mu"], normal_min=columns["normal"], stable=stable, status=status,
+        messages=messages, coexisting=coexisting, orbits=all_orbits, branch=curve,
     )  # fmt: skip

@@ -8,20 +8,19 @@ ball's surface), and the contact obeys Coulomb's law with a static coefficient
 - **stick** (rolling): the slip velocity v = rbar eta_dot + u is zero and the
   friction force is whatever rolling needs, R_tau = -0.4 m rbar eta'', as long as
   |R_tau| <= mu_s R_N;
-- **slip**: R_tau = -mu_k R_N sign(v), opposing the slip, with the equations
+- **slip**: R_tau = -mu_k R_N sign(v), opposing the slip, and the spin follows
+  0.4 u' = R_tau / m.
 
-      (1 + nu) x'' - nu rbar cos(eta) eta'' = f0 sin(omega t) - 2 n_x x' - omega0^2 x
-                                             - nu rbar sin(eta) eta'^2          (4.13)
-      rbar eta'' = R_tau / m - g sin(eta) + x'' cos(eta) - 2 n_eta rbar eta'  (ball centre)
-      0.4 u'     = R_tau / m                                                 (ball spin)
-
-  with R_N / m = g cos(eta) + x'' sin(eta) + rbar eta'^2 (6.4) unchanged.
+Both modes close the same free equations of carrier and ball centre, with the
+normal force (6.4) unchanged; they are defined once, in
+:mod:`bva_lib.system.model` (:func:`~bva_lib.system.model.free_equations`,
+:func:`~bva_lib.system.model.scalar_rhs` with ``slip=``), and taken from there.
 
 Stick turns into slip when |R_tau| reaches mu_s R_N; slip turns into stick when
 v reaches zero and rolling then needs no more than mu_s R_N (otherwise the ball
 slips on, in the direction the friction cannot hold). Both transitions are
 integration events, located exactly; so are the cavity's equator and
-detachment, which end the integration as in :mod:`bva_lib.simulate`.
+detachment, which end the integration as in :func:`bva_lib.simulate`.
 
 The ball radius drops out: the spin enters only through u.
 """
@@ -30,20 +29,22 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
+from ..solvers.integrate import COMPLETED, FAILED, integrate
+from ..solvers.settle import CONVERGED, NOT_CONVERGED, settle
+from ..system import validation
+from ..system.model import scalar_rhs
 from .response import _refined_min
 from .steady import (
-    _MESSAGES,
-    COMPLETED,
     DETACHED,
     EQUATOR,
+    LEFT_DOMAIN,
+    SOLVER_FAILED,
+    SteadyState,
     _check_contact,
-    _check_count,
-    _check_positive,
     _check_state,
-    _distance_to_orbit,
-    _scalar_rhs,
+    _positive,
+    domain_events,
 )
 
 __all__ = [
@@ -59,102 +60,53 @@ STICK = 0  # modes: 0 stick, +1 slipping forward (v > 0), -1 slipping backward (
 
 
 def _check_friction(mu_s, mu_k):
-    for name, value in (("mu_s", mu_s), ("mu_k", mu_k)):
-        if not isinstance(value, int | float | np.floating | np.integer) or isinstance(
-            value, bool
-        ):
-            raise ValueError(f"{name} must be a real number >= 0, got {value!r}")
-        if not math.isfinite(value) or value < 0:
-            raise ValueError(f"{name} must be finite and >= 0, got {value!r}")
+    mu_s = validation.real("mu_s", mu_s, low=0.0)
+    mu_k = validation.real("mu_k", mu_k, low=0.0)
     if mu_k > mu_s:
         raise ValueError(f"need 0 <= mu_k <= mu_s, got mu_k = {mu_k!r} > mu_s = {mu_s!r}")
-    return float(mu_s), float(mu_k)
+    return mu_s, mu_k
 
 
-def _slip_accelerations(params, mu_k, sign, t, y, omega):
-    """x'', eta'', u' and R_N/m while slipping with slip direction ``sign``."""
-    p = params
-    x, xd, eta, etad, _ = y
-    s, c = math.sin(eta), math.cos(eta)
-    sm = sign * mu_k
-    b1 = (
-        p.f0 * math.sin(omega * t) - 2 * p.n_x * xd - p.omega0**2 * x - p.nu * p.rbar * s * etad**2
-    )
-    b2 = -sm * (p.g * c + p.rbar * etad**2) - p.g * s - 2 * p.n_eta * p.rbar * etad
-    a11, a12 = 1 + p.nu, -p.nu * p.rbar * c
-    a21, a22 = -(c - sm * s), p.rbar
-    det = a11 * a22 - a12 * a21
-    x_dd = (b1 * a22 - a12 * b2) / det
-    eta_dd = (a11 * b2 - a21 * b1) / det
-    normal = p.g * c + x_dd * s + p.rbar * etad**2
-    return x_dd, eta_dd, -sm * normal / 0.4, normal
+def _models(params, omega, mu_k):
+    """The model's equations by mode: rolling (stick) and slipping either way (+1, -1)."""
+    return {
+        STICK: scalar_rhs(params, omega),
+        1: scalar_rhs(params, omega, slip=mu_k),
+        -1: scalar_rhs(params, omega, slip=-mu_k),
+    }
 
 
-def _stick_forces(params, rolling, t, y):
-    """Rolling accelerations and the friction and normal forces per ball mass they need."""
-    x_dd, eta_dd = rolling(t, y[:4])[1::2]
-    eta, etad = y[2], y[3]
-    normal = params.g * math.cos(eta) + x_dd * math.sin(eta) + params.rbar * etad**2
-    return x_dd, eta_dd, -0.4 * params.rbar * eta_dd, normal
-
-
-def _mode_after_stick_ends(params, rolling, mu_s, t, y):
+def _mode_after_stick_ends(models, mu_s, t, y):
     """Stick if rolling needs no more than mu_s R_N, else the slip direction."""
-    _, _, tangential, normal = _stick_forces(params, rolling, t, y)
+    _, _, tangential, normal = models[STICK](t, y)
     if abs(tangential) <= mu_s * normal:
         return STICK
     return -1 if tangential > 0 else 1  # friction opposes slip: R_tau = -mu_k R_N sign(v)
 
 
-def _segment(params, omega, mu_s, mu_k, mode, t_span, y, rtol, atol, method, rolling):
+def _segment(params, models, mode, t_span, y, *, options, frictionless, mu_s):
     """Integrate one mode until its end (a transition or a domain limit) or t_span[1]."""
-    rbar = params.rbar
+    rbar, model = params.rbar, models[mode]
 
-    if mode == STICK:
+    def rhs(t, z):
+        x_dd, eta_dd, tangential, _ = model(t, z)
+        return [z[1], x_dd, z[3], eta_dd, tangential / 0.4]
 
-        def rhs(t, z):
-            dz = rolling(t, z[:4])
-            return [*dz, -rbar * dz[3]]
-
-        def switch(t, z):
-            _, _, tangential, normal = _stick_forces(params, rolling, t, z)
-            return mu_s * normal - abs(tangential)
-
-        def detach(t, z):
-            return _stick_forces(params, rolling, t, z)[3]
-
-    else:
-
-        def rhs(t, z):
-            x_dd, eta_dd, u_dot, _ = _slip_accelerations(params, mu_k, mode, t, z, omega)
-            return [z[1], x_dd, z[3], eta_dd, u_dot]
-
-        def switch(t, z):
-            return rbar * z[3] + z[4]  # slip velocity
-
-        def detach(t, z):
-            return _slip_accelerations(params, mu_k, mode, t, z, omega)[3]
-
-    def equator(t, z):
-        return math.pi / 2 - abs(z[2])
-
-    events = [equator, detach]
-    for event in events:
-        event.terminal, event.direction = True, -1
-    frictionless = mu_s == 0 and mu_k == 0
+    events = domain_events(lambda t, z: model(t, z)[3])
     if not frictionless:
-        switch.terminal = True
-        switch.direction = -1 if mode == STICK else -mode
-        events.append(switch)
-    result = solve_ivp(rhs, t_span, y, method=method, rtol=rtol, atol=atol, events=events,
-                       dense_output=True)  # fmt: skip
-    if result.status < 0:
-        raise RuntimeError(f"integration failed: {result.message}")
-    ends = [float(times[0]) if len(times) else math.inf for times in result.t_events]
-    names = [EQUATOR, DETACHED, "switch"][: len(ends)]
-    first = int(np.argmin(ends)) if ends else 0
-    outcome = names[first] if ends and math.isfinite(ends[first]) else COMPLETED
-    return result, outcome
+        if mode == STICK:
+
+            def switch(t, z):
+                _, _, tangential, normal = model(t, z)
+                return mu_s * normal - abs(tangential)
+
+        else:
+
+            def switch(t, z):
+                return mode * (rbar * z[3] + z[4])  # the slip velocity falls to zero
+
+        events["switch"] = (switch, "")
+    return integrate(rhs, t_span, y, events=events, **options)
 
 
 @dataclass(frozen=True)
@@ -179,9 +131,11 @@ class SlidingSimulation:
     transitions : list of (float, str)
         Times and kinds of the mode changes: "slip" or "stick".
     status : str
-        "completed", "equator" or "detached".
+        "completed", "equator", "detached" or "solver_failed".
+    message : str
+        A sentence on how the integration ended.
     t_event : float or None
-        When the model's domain was left, s.
+        When the integration stopped early, s.
     """
 
     params: object
@@ -198,6 +152,7 @@ class SlidingSimulation:
     tangential: np.ndarray
     transitions: list
     status: str
+    message: str
     t_event: float | None
     segments: list = field(repr=False)
 
@@ -211,12 +166,9 @@ class SlidingSimulation:
         return self.status == COMPLETED
 
     @property
-    def message(self):
-        """A sentence on how the integration ended."""
-        if self.valid:
-            return (f"completed: t = {self.t[-1]:.6g} s, {len(self.transitions)} stick-slip "
-                    "transitions")  # fmt: skip
-        return _MESSAGES[self.status].format(t=self.t_event)
+    def left_domain(self):
+        """True when the ball left the model's domain (equator or detachment)."""
+        return self.status in LEFT_DOMAIN
 
     def resample(self, t):
         """The same trajectory sampled at times ``t`` (s) from the dense output."""
@@ -224,48 +176,66 @@ class SlidingSimulation:
         if t.min() < self.segments[0][0] or t.max() > self.segments[-1][1]:
             raise ValueError("resample: times outside the simulated span")
         return _sampled(self.params, self.omega, self.mu_s, self.mu_k, self.segments, t,
-                        self.transitions, self.status, self.t_event)  # fmt: skip
+                        transitions=self.transitions, status=self.status,
+                        message=self.message, t_event=self.t_event)  # fmt: skip
 
 
-def _hybrid(params, omega, mu_s, mu_k, t_span, y, mode, rtol, atol, method, max_transitions):
-    """Integrate through mode changes; returns segments, transitions, status, t_event, y, mode."""
-    rolling = _scalar_rhs(params, omega)
+@dataclass(frozen=True)
+class _Hybrid:
+    """The segments of a stick-slip integration and how it ended."""
+
+    segments: list
+    transitions: list
+    status: str
+    message: str
+    t_event: float | None
+    y: np.ndarray
+    mode: int
+
+
+def _hybrid(params, omega, t_span, y, mode, *, mu_s, mu_k, options, max_transitions):
+    """Integrate through mode changes from state ``y`` in ``mode`` over ``t_span``."""
+    models = _models(params, omega, mu_k)
+    frictionless = mu_s == 0 and mu_k == 0
     t, t_end = t_span
     segments, transitions = [], []
     if mode == STICK and mu_s > 0:
-        mode = _mode_after_stick_ends(params, rolling, mu_s, t, y)
+        mode = _mode_after_stick_ends(models, mu_s, t, y)
         if mode != STICK:
             transitions.append((t, "slip"))
     elif mu_s == 0:
         mode = 1  # frictionless: the "slip" equations with zero friction
     while True:
-        result, outcome = _segment(params, omega, mu_s, mu_k, mode, (t, t_end), y, rtol, atol,
-                                   method, rolling)  # fmt: skip
-        t_stop = float(result.t[-1])
-        segments.append((t, t_stop, result.sol, mode))
-        y = np.array(result.y[:, -1])
-        if outcome in (EQUATOR, DETACHED):
-            return segments, transitions, outcome, t_stop, y, mode
-        if outcome == COMPLETED or t_stop >= t_end:
-            return segments, transitions, COMPLETED, None, y, mode
+        run = _segment(params, models, mode, (t, t_end), y, options=options,
+                       frictionless=frictionless, mu_s=mu_s)  # fmt: skip
+        t_stop = run.end
+        segments.append((t, t_stop, run.solution, mode))
+        y = np.array(run.solution(t_stop))
+        if run.status in (EQUATOR, DETACHED, FAILED):
+            status = SOLVER_FAILED if run.status == FAILED else run.status
+            return _Hybrid(segments, transitions, status, run.message, t_stop, y, mode)
+        if run.status == COMPLETED or t_stop >= t_end:
+            message = f"completed: t = {t_stop:.6g} s, {len(transitions)} stick-slip transitions"
+            return _Hybrid(segments, transitions, COMPLETED, message, None, y, mode)
         t = t_stop
         if mode == STICK:
-            _, _, tangential, _ = _stick_forces(params, rolling, t, y)
+            tangential = models[STICK](t, y)[2]
             mode = -1 if tangential > 0 else 1
             transitions.append((t, "slip"))
         else:
             y[4] = -params.rbar * y[3]  # v = 0 exactly at the event
-            new = _mode_after_stick_ends(params, rolling, mu_s, t, y)
+            new = _mode_after_stick_ends(models, mu_s, t, y)
             if new == STICK:
                 transitions.append((t, "stick"))
             mode = new
         if len(transitions) > max_transitions:
-            raise RuntimeError(f"more than {max_transitions} stick-slip transitions")
+            message = f"more than {max_transitions} stick-slip transitions (chattering)"
+            return _Hybrid(segments, transitions, SOLVER_FAILED, message, t, y, mode)
 
 
 def _describe(params, omega, mu_s, mu_k, segments, t):
     """Sample the segments at times t: states, accelerations, forces, mode."""
-    rolling = _scalar_rhs(params, omega)
+    models = _models(params, omega, mu_k)
     y = np.empty((5, len(t)))
     out = np.empty((5, len(t)))  # x_dd, eta_dd, tangential, normal, slipping
     index = np.searchsorted([s[1] for s in segments], t, side="left")
@@ -275,17 +245,12 @@ def _describe(params, omega, mu_s, mu_k, segments, t):
         if not mask.any():
             continue
         states = solution(t[mask])
+        if mode == STICK:
+            states[4] = -params.rbar * states[3]
         y[:, mask] = states
+        model = models[mode]
         for j, i in enumerate(np.flatnonzero(mask)):
-            z = states[:, j]
-            if mode == STICK:
-                z[4] = -params.rbar * z[3]
-                y[4, i] = z[4]
-                x_dd, eta_dd, tangential, normal = _stick_forces(params, rolling, t[i], z)
-            else:
-                x_dd, eta_dd, u_dot, normal = _slip_accelerations(params, mu_k, mode, t[i], z,
-                                                                  omega)  # fmt: skip
-                tangential = 0.4 * u_dot
+            x_dd, eta_dd, tangential, normal = model(t[i], states[:, j])
             out[:, i] = (x_dd, eta_dd, tangential, normal, mode != STICK)
     return y, out
 
@@ -317,33 +282,35 @@ def simulate_sliding(params, omega, t_end, mu_s, mu_k, y0=(0.0, 0.0, 0.0, 0.0), 
     -------
     SlidingSimulation
     """
-    omega = _check_positive("omega", omega)
-    t_end = _check_positive("t_end", t_end)
+    omega = _positive("omega", omega)
+    t_end = _positive("t_end", t_end)
     mu_s, mu_k = _check_friction(mu_s, mu_k)
     y4 = _check_state(y0)
     _check_contact(params, omega, y4)
-    samples_per_period = _check_count("samples_per_period", samples_per_period, 2)
-    spin = -params.rbar * y4[3] if spin0 is None else float(spin0)
-    if not math.isfinite(spin):
-        raise ValueError(f"spin0 must be finite, got {spin0!r}")
+    samples_per_period = validation.count("samples_per_period", samples_per_period, 2)
+    spin = -params.rbar * y4[3] if spin0 is None else validation.real("spin0", spin0)
+    options = {"rtol": _positive("rtol", rtol), "atol": _positive("atol", atol), "method": method}
+    max_transitions = validation.count("max_transitions", max_transitions, 1)
     y = np.append(y4, spin)
     rolling_start = spin == -params.rbar * y4[3]
     mode = STICK if rolling_start else (1 if params.rbar * y4[3] + spin > 0 else -1)
-    segments, transitions, status, t_event, _, _ = _hybrid(
-        params, omega, mu_s, mu_k, (0.0, t_end), y, mode, rtol, atol, method, max_transitions
-    )
-    end = t_end if t_event is None else t_event
+    run = _hybrid(params, omega, (0.0, t_end), y, mode, mu_s=mu_s, mu_k=mu_k, options=options,
+                  max_transitions=max_transitions)  # fmt: skip
+    end = t_end if run.t_event is None else run.t_event
     count = max(2, int(math.ceil(end * omega / (2 * math.pi) * samples_per_period)) + 1)
     t = np.linspace(0.0, end, count)
-    return _sampled(params, omega, mu_s, mu_k, segments, t, transitions, status, t_event)
+    return _sampled(params, omega, mu_s, mu_k, run.segments, t, transitions=run.transitions,
+                    status=run.status, message=run.message, t_event=run.t_event)  # fmt: skip
 
 
-def _sampled(params, omega, mu_s, mu_k, segments, t, transitions, status, t_event):
+def _sampled(params, omega, mu_s, mu_k, segments, t, *, transitions, status, message, t_event):
     states, out = _describe(params, omega, mu_s, mu_k, segments, t)
     return SlidingSimulation(
-        params, omega, mu_s, mu_k, t, states, out[4].astype(bool),
-        params.rbar * states[3] + states[4], out[0], out[1], out[3] / params.g,
-        out[2] / params.g, transitions, status, t_event, segments,
+        params=params, omega=omega, mu_s=mu_s, mu_k=mu_k, t=t, y=states,
+        slipping=out[4].astype(bool), slip_velocity=params.rbar * states[3] + states[4],
+        x_ddot=out[0], eta_ddot=out[1], normal=out[3] / params.g,
+        tangential=out[2] / params.g, transitions=transitions, status=status, message=message,
+        t_event=t_event, segments=segments,
     )  # fmt: skip
 
 
@@ -351,8 +318,10 @@ def _sampled(params, omega, mu_s, mu_k, segments, t, transitions, status, t_even
 class SlidingSteadyState:
     """The periodic steady state of the sliding model from rest, from :func:`steady_state_sliding`.
 
-    Attributes mirror :class:`bva_lib.SteadyState`, plus ``slipping`` (bool samples over
-    the period), ``slip_fraction`` (share of the period spent slipping) and ``spin``.
+    Attributes mirror :class:`bva_lib.SteadyState` (``status``, ``message``, ``valid``,
+    ``converged``, ``detached``, ``equator``, ``left_domain``, ``solver_failed``), plus
+    ``slipping`` (bool samples over the period), ``slip_fraction`` (share of the
+    period spent slipping) and ``spin`` (u = r phi_dot, m/s).
     """
 
     omega: float
@@ -367,87 +336,95 @@ class SlidingSteadyState:
     eta_amplitude: float
     slip_fraction: float
     normal_min: float
-    detached: bool
-    equator: bool
-    converged: bool
+    status: str
+    message: str
     periods: int
     t_event: float | None
     distance: float
 
-    @property
-    def valid(self):
-        """True when the steady state lies inside the model's domain."""
-        return not (self.detached or self.equator)
+    valid = SteadyState.valid
+    converged = SteadyState.converged
+    detached = SteadyState.detached
+    equator = SteadyState.equator
+    left_domain = SteadyState.left_domain
+    solver_failed = SteadyState.solver_failed
 
 
 def steady_state_sliding(params, omega, mu_s, mu_k, *, tol=1e-7, max_periods=3000, chunk=20,
                          rtol=1e-10, atol=1e-12, method="DOP853", samples=2048):  # fmt: skip
     """Periodic steady state of the sliding model reached from rest.
 
-    Convergence as in :func:`bva_lib.steady_state`: the state (x, x_dot, eta,
-    eta_dot, u) sampled once per period, the distance to the periodic orbit
-    estimated from the contraction of successive changes, below ``tol``.
+    Convergence as in :func:`bva_lib.steady_state` (the same helper,
+    :func:`bva_lib.solvers.settle.settle`): the state (x, x_dot, eta, eta_dot, u)
+    sampled once per period, the distance to the periodic orbit estimated from the
+    contraction of successive changes, below ``tol``.
 
     Returns
     -------
     SlidingSteadyState
-        With NaN numbers and ``detached`` or ``equator`` set if the ball leaves the
-        model's domain on the way.
+        With NaN numbers and ``status`` and ``message`` saying why if the ball leaves
+        the model's domain on the way or the integration fails.
     """
-    omega = _check_positive("omega", omega)
+    omega = _positive("omega", omega)
     mu_s, mu_k = _check_friction(mu_s, mu_k)
-    tol = _check_positive("tol", tol)
+    tol = _positive("tol", tol)
+    options = {"rtol": _positive("rtol", rtol), "atol": _positive("atol", atol), "method": method}
     if tol < 10 * rtol:
         raise ValueError(f"tol = {tol!r} must be at least 10 rtol = {10 * rtol!r}")
-    max_periods = _check_count("max_periods", max_periods, 20)
-    chunk = _check_count("chunk", chunk, 2)
-    samples = _check_count("samples", samples, 16)
+    max_periods = validation.count("max_periods", max_periods, 20)
+    chunk = validation.count("chunk", chunk, 2)
+    samples = validation.count("samples", samples, 16)
     period = 2 * math.pi / omega
-    y, mode = np.zeros(5), STICK
-    history, distance, converged, periods = [], math.inf, False, 0
-    nan = math.nan
 
-    def left(status, t_event):
-        empty = np.array([])
+    def no_numbers(status, message, periods, t_event):
+        nan, empty = math.nan, np.array([])
+        series = dict.fromkeys(("t", "x", "eta", "spin", "slipping", "normal"), empty)
         return SlidingSteadyState(
-            omega, period, empty, empty, empty, empty, empty, empty, nan, nan, nan, nan,
-            status == DETACHED, status == EQUATOR, False, periods, t_event, nan,
+            omega=omega, period=period, **series, x_amplitude=nan, eta_amplitude=nan,
+            slip_fraction=nan, normal_min=nan, status=status, message=message, periods=periods,
+            t_event=t_event, distance=nan,
         )  # fmt: skip
 
-    while periods < max_periods and not converged:
-        n = min(chunk, max_periods - periods)
-        t0 = periods * period
-        segments, _, status, t_event, y, mode = _hybrid(
-            params, omega, mu_s, mu_k, (t0, t0 + n * period), y, mode, rtol, atol, method, 10**6
-        )
-        if status != COMPLETED:
-            return left(status, t_event)
+    def advance(state, first, n):
+        y, mode = state
+        t0 = first * period
+        run = _hybrid(params, omega, (t0, t0 + n * period), y, mode, mu_s=mu_s, mu_k=mu_k,
+                      options=options, max_transitions=10**6)  # fmt: skip
+        if run.status != COMPLETED:
+            return run.status, run.message, run.t_event, None, None, state
         boundaries = t0 + period * np.arange(n + 1)
-        samples_k, _ = _describe(params, omega, mu_s, mu_k, segments, boundaries)
-        fine, _ = _describe(params, omega, mu_s, mu_k, segments,
+        samples_k, _ = _describe(params, omega, mu_s, mu_k, run.segments, boundaries)
+        fine, _ = _describe(params, omega, mu_s, mu_k, run.segments,
                             np.linspace(boundaries[0], boundaries[-1], 64 * n))  # fmt: skip
-        scale = np.ptp(fine, axis=1)
-        scale = np.where(scale > 0, scale, 1.0)
-        history.extend(np.max(np.abs(np.diff(samples_k, axis=1)) / scale[:, None], axis=0))
-        periods += n
-        distance = _distance_to_orbit(history)
-        converged = distance < tol or max(history[-chunk:]) < 1e-2 * tol
+        return COMPLETED, run.message, None, samples_k.T, np.ptp(fine, axis=1), (run.y, run.mode)
+
+    settled = settle(advance, (np.zeros(5), STICK), tol=tol, max_periods=max_periods,
+                     chunk=chunk)  # fmt: skip
+    if settled.status not in (CONVERGED, NOT_CONVERGED):
+        return no_numbers(settled.status, settled.message, settled.periods, settled.t_event)
+    periods, (y, mode) = settled.periods, settled.state
     t0 = periods * period
-    segments, _, status, t_event, _, _ = _hybrid(
-        params, omega, mu_s, mu_k, (t0, t0 + period), y, mode, rtol, atol, method, 10**6
-    )
-    if status != COMPLETED:
-        return left(status, t_event)
+    run = _hybrid(params, omega, (t0, t0 + period), y, mode, mu_s=mu_s, mu_k=mu_k,
+                  options=options, max_transitions=10**6)  # fmt: skip
+    if run.status != COMPLETED:
+        return no_numbers(run.status, run.message, periods, run.t_event)
     t = t0 + np.linspace(0.0, period, samples + 1)
-    states, out = _describe(params, omega, mu_s, mu_k, segments, t)
+    states, out = _describe(params, omega, mu_s, mu_k, run.segments, t)
     slipping = out[4].astype(bool)
     normal = out[3] / params.g
     normal_min = _refined_min(normal[:-1])
+    if normal_min <= 0:
+        message = (
+            f"the normal reaction falls to {normal_min:.3g} m g <= 0 within the steady period: "
+            "the ball detaches (6.8), outside the model"
+        )
+        return no_numbers(DETACHED, message, periods, None)
     return SlidingSteadyState(
-        omega, period, t, states[0], states[2], states[4], slipping, normal,
-        _half_range(states[0][:-1]), _half_range(states[2][:-1]),
-        float(np.mean(slipping[:-1])), normal_min, normal_min <= 0, False, converged, periods,
-        None, float(distance),
+        omega=omega, period=period, t=t, x=states[0], eta=states[2], spin=states[4],
+        slipping=slipping, normal=normal, x_amplitude=_half_range(states[0][:-1]),
+        eta_amplitude=_half_range(states[2][:-1]), slip_fraction=float(np.mean(slipping[:-1])),
+        normal_min=normal_min, status=settled.status, message=settled.message, periods=periods,
+        t_event=None, distance=float(settled.distance),
     )  # fmt: skip
 
 
@@ -485,3 +462,115 @@ def sliding_power(simulation):
     damper = 2 * p.n_x * xd**2 + 2 * p.n_eta * p.nu * p.rbar**2 * etad**2
     friction = -p.nu * s.tangential * p.g * s.slip_velocity
     return input_power, damper, friction
+
+
+@dataclass(frozen=True)
+class SlidingPeakSweep:
+    """Steady states of the sliding model over friction coefficients and frequencies.
+
+    The result of :func:`sliding_peak_sweep`. Rows are static coefficients, columns
+    frequencies.
+
+    Attributes
+    ----------
+    mu_s : ndarray, shape (n_mu,)
+        Static friction coefficients, dimensionless.
+    mu_k : ndarray, shape (n_mu,)
+        Kinetic coefficients ``kinetic_ratio * mu_s``, dimensionless.
+    omega : ndarray, shape (n_omega,)
+        Forcing frequencies, rad/s.
+    x_amplitude : ndarray, shape (n_mu, n_omega)
+        Steady carrier amplitude, m; NaN where the ball left the model's domain.
+    slip_fraction : ndarray, shape (n_mu, n_omega)
+        Share of the period spent slipping, 0 to 1; NaN where the ball left the domain.
+    valid : ndarray of bool, shape (n_mu, n_omega)
+        True where the steady state lies inside the model's domain.
+    converged : ndarray of bool, shape (n_mu, n_omega)
+        True where the steady state converged to its tolerance.
+    """
+
+    mu_s: np.ndarray
+    mu_k: np.ndarray
+    omega: np.ndarray
+    x_amplitude: np.ndarray
+    slip_fraction: np.ndarray
+    valid: np.ndarray
+    converged: np.ndarray
+
+    @property
+    def peak(self):
+        """Largest carrier amplitude over the frequencies, per ``mu_s``, m (NaN if none valid)."""
+        a = np.where(self.valid, self.x_amplitude, -np.inf)
+        return np.where(self.valid.any(axis=1), a.max(axis=1), np.nan)
+
+    @property
+    def omega_peak(self):
+        """Frequency of :attr:`peak` per ``mu_s``, rad/s (NaN if none valid)."""
+        a = np.where(self.valid, self.x_amplitude, -np.inf)
+        return np.where(self.valid.any(axis=1), self.omega[np.argmax(a, axis=1)], np.nan)
+
+
+def sliding_peak_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, progress=False, **options):
+    """Peak steady carrier amplitude of the sliding model against the lining's friction.
+
+    For each static coefficient, :func:`steady_state_sliding` (from rest) at every
+    frequency, with the kinetic coefficient ``mu_k = kinetic_ratio * mu_s``.
+
+    Parameters
+    ----------
+    params : Params
+        The system.
+    mu_s : array_like
+        Static friction coefficients, dimensionless, >= 0; a non-empty 1-D sequence.
+    omega : array_like
+        Forcing frequencies, rad/s, > 0; a non-empty 1-D sequence.
+    kinetic_ratio : float
+        mu_k / mu_s, dimensionless, 0 <= kinetic_ratio <= 1. Default 0.8.
+    progress : bool
+        Show a progress bar over the coefficients (``tqdm.auto``).
+    **options
+        Passed to :func:`steady_state_sliding` (``tol``, ``rtol``, ...).
+
+    Returns
+    -------
+    SlidingPeakSweep
+        With ``peak`` (m) per coefficient, the amplitudes (m) and slip fractions per
+        coefficient and frequency.
+
+    Raises
+    ------
+    ValueError
+        If a coefficient is negative or not a real number, ``mu_s`` or ``omega`` is
+        empty or not 1-D, a frequency is not > 0, or ``kinetic_ratio`` is outside [0, 1].
+    """
+    from ..system import validation
+
+    mu_s = np.atleast_1d(validation.reals("mu_s", mu_s, low=0.0))
+    if mu_s.ndim != 1 or mu_s.size == 0:
+        raise ValueError(f"mu_s must be a non-empty 1-D sequence of coefficients, got {mu_s!r}")
+    omega = validation.frequencies("omega", omega)
+    kinetic_ratio = validation.real("kinetic_ratio", kinetic_ratio, low=0.0, high=1.0)
+    mu_k = kinetic_ratio * mu_s
+    coefficients = zip(mu_s, mu_k, strict=True)
+    if progress:
+        from tqdm.auto import tqdm
+
+        coefficients = tqdm(list(coefficients), desc="friction coefficients")
+    states = [
+        [steady_state_sliding(params, w, float(s), float(k), **options) for w in omega]
+        for s, k in coefficients
+    ]
+
+    def table(get, dtype=float):
+        return np.array([[get(state) for state in row] for row in states], dtype=dtype)
+
+    valid = table(lambda state: state.valid, bool)
+    return SlidingPeakSweep(
+        mu_s=mu_s,
+        mu_k=mu_k,
+        omega=omega,
+        x_amplitude=np.where(valid, table(lambda state: state.x_amplitude), np.nan),
+        slip_fraction=np.where(valid, table(lambda state: state.slip_fraction), np.nan),
+        valid=valid,
+        converged=table(lambda state: state.converged, bool),
+    )

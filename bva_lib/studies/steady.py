@@ -13,15 +13,16 @@ result says which and when, instead of returning numbers outside the model.
 """
 
 import math
-import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
-from ..system.contact import normal_reaction, required_friction, tangential_reaction
-from ..system.model import accelerations
+from ..solvers.integrate import COMPLETED, FAILED, integrate
+from ..solvers.settle import CONVERGED, NOT_CONVERGED, settle
+from ..system import validation
+from ..system.contact import required_friction
+from ..system.model import accelerations, contact_forces, scalar_rhs
 
 __all__ = [
     "Simulation",
@@ -30,10 +31,12 @@ __all__ = [
     "simulate",
     "steady_state",
     "steady_state_sweep",
+    "domain_events",
 ]
 
-COMPLETED, EQUATOR, DETACHED = "completed", "equator", "detached"
-_MESSAGES = {
+EQUATOR, DETACHED, SOLVER_FAILED = "equator", "detached", "solver_failed"
+LEFT_DOMAIN = (EQUATOR, DETACHED)
+MESSAGES = {
     EQUATOR: "the ball reached the cavity's equator |eta| = pi/2 at t = {t:.6g} s: "
     "outside the model",
     DETACHED: "the normal reaction fell to zero at t = {t:.6g} s: the ball detaches (6.8), "
@@ -41,64 +44,47 @@ _MESSAGES = {
 }
 
 
-def _scalar_rhs(params, omega):
-    """A fast scalar right-hand side (math instead of NumPy) for solve_ivp."""
-    p = params
-    a11, rbar, nu_rbar = 1 + p.nu, p.rbar, p.nu * p.rbar
-    w0_sq, two_nx, two_neta_rbar, g, f0 = p.omega0**2, 2 * p.n_x, 2 * p.n_eta * p.rbar, p.g, p.f0
-    sin, cos = math.sin, math.cos
+def _first_order(accelerations_of):
+    """The solve_ivp right-hand side (x', x'', eta', eta'') from a scalar model function."""
 
     def rhs(t, y):
-        x, xd, eta, etad = y
-        s, c = sin(eta), cos(eta)
-        b_x = f0 * sin(omega * t) - two_nx * xd - w0_sq * x - nu_rbar * s * etad * etad
-        b_eta = two_neta_rbar * etad + g * s
-        a12 = -nu_rbar * c
-        a22 = -1.4 * rbar
-        det = a11 * a22 - a12 * c
-        return [xd, (b_x * a22 - a12 * b_eta) / det, etad, (a11 * b_eta - c * b_x) / det]
+        x_dd, eta_dd = accelerations_of(t, y)[:2]
+        return [y[1], x_dd, y[3], eta_dd]
 
     return rhs
 
 
-def _events(params, omega):
-    rhs = _scalar_rhs(params, omega)
+def domain_events(contact_of):
+    """The model's domain limits as events for :func:`bva_lib.solvers.integrate.integrate`.
+
+    Parameters
+    ----------
+    contact_of : callable
+        ``contact_of(t, y)`` returns the normal force per ball mass at the state y.
+
+    Returns
+    -------
+    dict
+        ``{"equator": ..., "detached": ...}``: |eta| reaching pi/2 and the normal
+        reaction reaching zero, with their messages.
+    """
 
     def equator(t, y):
         return math.pi / 2 - abs(y[2])
 
     def detach(t, y):
-        return float(normal_reaction(params, y[2], y[3], rhs(t, y)[1]))
+        return contact_of(t, y)
 
-    for event in (equator, detach):
-        event.terminal = True
-        event.direction = -1
-    return rhs, [equator, detach]
+    return {EQUATOR: (equator, MESSAGES[EQUATOR]), DETACHED: (detach, MESSAGES[DETACHED])}
 
 
-def _check_positive(name, value):
-    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a positive real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-    return value
-
-
-def _check_count(name, value, minimum):
-    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
+def _rolling_integration(params, omega):
+    model = scalar_rhs(params, omega)
+    return _first_order(model), domain_events(lambda t, y: model(t, y)[3])
 
 
 def _check_state(y0):
-    y0 = np.asarray(y0, dtype=float)
-    if y0.shape != (4,):
-        raise ValueError(f"y0 must have 4 entries (x, x_dot, eta, eta_dot), got shape {y0.shape}")
-    if not np.all(np.isfinite(y0)):
-        raise ValueError(f"y0 must be finite, got {y0.tolist()}")
+    y0 = validation.state("y0", y0, 4, "x, x_dot, eta, eta_dot")
     if abs(y0[2]) >= math.pi / 2:
         raise ValueError(f"y0: eta must satisfy |eta| < pi/2 rad, got {y0[2]!r}")
     return y0
@@ -106,13 +92,16 @@ def _check_state(y0):
 
 def _check_contact(params, omega, y0):
     """The ball must press on the cavity at the start (R_N > 0), or the model does not apply."""
-    x_ddot = _scalar_rhs(params, omega)(0.0, y0)[1]
-    normal = normal_reaction(params, y0[2], y0[3], x_ddot)
+    normal = scalar_rhs(params, omega)(0.0, y0)[3] / params.g
     if normal <= 0:
         raise ValueError(
             f"y0: the normal reaction at the start is {float(normal):.3g} m g <= 0; "
             "the ball is not pressed on the cavity there"
         )
+
+
+def _positive(name, value):
+    return validation.real(name, value, low=0.0, low_open=True)
 
 
 @dataclass(frozen=True)
@@ -137,10 +126,13 @@ class Simulation:
     tangential : ndarray
         Tangential reaction per ball weight, R_tau / (m g), (6.5) corrected.
     status : str
-        ``"completed"`` (reached ``t_end``), ``"equator"`` (|eta| reached pi/2) or
-        ``"detached"`` (R_N reached 0); in the last two cases the samples stop there.
+        ``"completed"`` (reached ``t_end``), ``"equator"`` (|eta| reached pi/2),
+        ``"detached"`` (R_N reached 0) or ``"solver_failed"`` (the integrator gave up);
+        in the last three cases the samples stop there.
+    message : str
+        A sentence on how the integration ended.
     t_event : float or None
-        When the model's domain was left, s.
+        When the integration stopped early, s.
     solution : OdeSolution
         Dense output of the integration, for evaluation between samples.
     """
@@ -155,6 +147,7 @@ class Simulation:
     normal: np.ndarray
     tangential: np.ndarray
     status: str
+    message: str
     t_event: float | None
     solution: object = field(repr=False)
 
@@ -169,41 +162,27 @@ class Simulation:
         return self.status == COMPLETED
 
     @property
-    def message(self):
-        """A sentence on how the integration ended."""
-        if self.valid:
-            return f"completed: t = {self.t[-1]:.6g} s inside the model's domain"
-        return _MESSAGES[self.status].format(t=self.t_event)
+    def left_domain(self):
+        """True when the ball left the model's domain (equator or detachment)."""
+        return self.status in LEFT_DOMAIN
 
 
 def _derived(params, omega, t, y):
+    """Accelerations, friction needed, normal and tangential reactions along samples."""
     x_ddot, eta_ddot = accelerations(params, t, y, omega)
+    q, qd, qdd = (y[0], y[2]), (y[1], y[3]), (x_ddot, eta_ddot)
+    normal, tangential = contact_forces(params, q, qd, qdd)
     mu = required_friction(params, y[2], y[3], eta_ddot)
-    normal = normal_reaction(params, y[2], y[3], x_ddot)
-    tangential = tangential_reaction(params, y[2], y[3], eta_ddot, x_ddot)
     return x_ddot, eta_ddot, np.atleast_1d(mu), normal, tangential
 
 
 def _integrate(params, omega, t_span, y0, rtol, atol, method, t_eval=None):
-    rhs, events = _events(params, omega)
-    result = solve_ivp(
-        rhs,
-        t_span,
-        y0,
-        method=method,
-        rtol=rtol,
-        atol=atol,
-        events=events,
-        dense_output=True,
-        t_eval=t_eval,
-    )
-    if result.status < 0:
-        raise RuntimeError(f"integration failed: {result.message}")
-    status, t_event = COMPLETED, None
-    for name, times in zip((EQUATOR, DETACHED), result.t_events, strict=True):
-        if len(times):
-            status, t_event = name, float(times[0])
-    return result, status, t_event
+    rhs, events = _rolling_integration(params, omega)
+    run = integrate(rhs, t_span, y0, events=events, rtol=rtol, atol=atol, method=method,
+                    t_eval=t_eval)  # fmt: skip
+    if run.status == FAILED:
+        return run, SOLVER_FAILED
+    return run, run.status
 
 
 def simulate(
@@ -239,7 +218,8 @@ def simulate(
     Returns
     -------
     Simulation
-        The time series; ``status`` says whether the ball left the model's domain.
+        The time series; ``status`` and ``message`` say whether the ball left the
+        model's domain or the integrator failed.
 
     Raises
     ------
@@ -247,21 +227,23 @@ def simulate(
         For a non-positive or non-finite ``omega``, ``t_end``, ``rtol`` or ``atol``,
         or a ``y0`` that is not 4 finite numbers with |eta| < pi/2.
     """
-    omega = _check_positive("omega", omega)
-    t_end = _check_positive("t_end", t_end)
-    rtol, atol = _check_positive("rtol", rtol), _check_positive("atol", atol)
+    omega = _positive("omega", omega)
+    t_end = _positive("t_end", t_end)
+    rtol, atol = _positive("rtol", rtol), _positive("atol", atol)
     y0 = _check_state(y0)
     _check_contact(params, omega, y0)
-    samples_per_period = _check_count("samples_per_period", samples_per_period, 2)
-    result, status, t_event = _integrate(params, omega, (0.0, t_end), y0, rtol, atol, method)
-    end = t_end if t_event is None else t_event
+    samples_per_period = validation.count("samples_per_period", samples_per_period, 2)
+    run, status = _integrate(params, omega, (0.0, t_end), y0, rtol, atol, method)
+    end = t_end if status == COMPLETED else run.end
     count = max(2, int(math.ceil(end * omega / (2 * math.pi) * samples_per_period)) + 1)
     t = np.linspace(0.0, end, count)
-    y = result.sol(t)
+    y = run.solution(t)
     x_ddot, eta_ddot, mu, normal, tangential = _derived(params, omega, t, y)
     return Simulation(
-        params, omega, t, y, x_ddot, eta_ddot, mu, normal, tangential, status, t_event, result.sol
-    )
+        params=params, omega=omega, t=t, y=y, x_ddot=x_ddot, eta_ddot=eta_ddot, mu=mu,
+        normal=normal, tangential=tangential, status=status, message=run.message,
+        t_event=None if status == COMPLETED else run.end, solution=run.solution,
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -288,12 +270,13 @@ class SteadyState:
         Largest friction ratio over the period; NaN when the ball left the domain.
     normal_min : float
         Smallest normal reaction over the period, in units of m g.
-    detached : bool
-        The normal reaction reached zero (6.8) before a steady state was reached.
-    equator : bool
-        |eta| reached pi/2 before a steady state was reached.
-    converged : bool
-        The once-per-period samples stopped changing within ``tol``.
+    status : str
+        ``"converged"``, ``"not_converged"`` (``max_periods`` reached first; the
+        numbers describe the last period), ``"equator"`` or ``"detached"`` (the ball
+        left the model's domain: no numbers) or ``"solver_failed"`` (the integrator
+        gave up: no numbers).
+    message : str
+        A sentence on the outcome.
     periods : int
         Forcing periods integrated before the recorded one.
     t_event : float or None
@@ -318,46 +301,41 @@ class SteadyState:
     eta_amplitude: float
     mu_max: float
     normal_min: float
-    detached: bool
-    equator: bool
-    converged: bool
+    status: str
+    message: str
     periods: int
     t_event: float | None
     distance: float
 
     @property
     def valid(self):
-        """True when the steady state lies inside the model's domain."""
-        return not (self.detached or self.equator)
+        """True when the steady state was computed and lies inside the model's domain."""
+        return self.status in (CONVERGED, NOT_CONVERGED)
 
     @property
-    def message(self):
-        """A sentence on the outcome."""
-        if self.detached:
-            return _MESSAGES[DETACHED].format(t=self.t_event)
-        if self.equator:
-            return _MESSAGES[EQUATOR].format(t=self.t_event)
-        state = "converged" if self.converged else "NOT converged"
-        return f"steady state {state} after {self.periods} periods (distance {self.distance:.1e})"
+    def converged(self):
+        """The once-per-period samples stopped changing within ``tol``."""
+        return self.status == CONVERGED
 
+    @property
+    def detached(self):
+        """The normal reaction reached zero (6.8)."""
+        return self.status == DETACHED
 
-def _distance_to_orbit(changes, window=20):
-    """Distance to the periodic orbit from the last changes d_k of the Poincare samples.
+    @property
+    def equator(self):
+        """|eta| reached pi/2."""
+        return self.status == EQUATOR
 
-    The contraction rho per period comes from a least-squares fit of log d_k over
-    the last ``window`` periods (two beats of a lightly damped mode average out
-    better over a longer window); the remaining distance of a geometric series is
-    d_k rho / (1 - rho). Infinite while the changes do not decay.
-    """
-    d = np.maximum(np.asarray(changes[-window:], dtype=float), 1e-300)
-    if len(d) < window:
-        return math.inf
-    slope, intercept = np.polyfit(np.arange(len(d)), np.log(d), 1)
-    rho = math.exp(slope)
-    if rho >= 1:
-        return math.inf
-    latest = max(d[-1], math.exp(intercept + slope * (len(d) - 1)))  # measured or fitted
-    return latest * rho / (1 - rho)
+    @property
+    def left_domain(self):
+        """The ball left the model's domain (equator or detachment)."""
+        return self.status in LEFT_DOMAIN
+
+    @property
+    def solver_failed(self):
+        """The integrator gave up: a numerical failure, not a property of the motion."""
+        return self.status == SOLVER_FAILED
 
 
 def _refined_extreme(function, t, values, sign):
@@ -382,13 +360,15 @@ def _refined_extreme(function, t, values, sign):
     return float(max(sign * values[i], -best.fun) * sign)
 
 
-def _left_domain(omega, period, periods, status, t_event):
-    nan = float("nan")
-    empty = np.array([])
+def _no_numbers(omega, period, periods, status, message, t_event):
+    """A :class:`SteadyState` without numbers: the ball left the domain or the solver failed."""
+    nan, empty = math.nan, np.array([])
+    series = dict.fromkeys(("t", "x", "x_dot", "eta", "eta_dot", "x_ddot", "eta_ddot", "mu",
+                            "normal"), empty)  # fmt: skip
     return SteadyState(
-        omega, period, *([empty] * 9), nan, nan, nan, nan,
-        detached=status == DETACHED, equator=status == EQUATOR, converged=False,
-        periods=periods, t_event=t_event, distance=nan,
+        omega=omega, period=period, **series, x_amplitude=nan, eta_amplitude=nan, mu_max=nan,
+        normal_min=nan, status=status, message=message, periods=periods, t_event=t_event,
+        distance=nan,
     )  # fmt: skip
 
 
@@ -408,13 +388,9 @@ def steady_state(
     """The periodic steady state the system settles into from ``y0`` (default: rest).
 
     The equations are integrated in chunks of ``chunk`` forcing periods, sampling
-    the state once per period (a Poincare map). With d_k the largest change of a
-    component between successive samples, relative to that component's range over
-    the chunk, and rho the contraction per period fitted to the last ten changes,
-    the distance to the periodic orbit is estimated as d_k rho / (1 - rho).
-    Integration stops when that estimate is below ``tol`` (or the changes are below
-    the integrator's ``rtol``, its noise floor); then one more period is integrated
-    and described.
+    the state once per period (a Poincare map); :func:`bva_lib.solvers.settle.settle`
+    estimates the distance to the periodic orbit from the contraction of successive
+    changes and stops below ``tol``. Then one more period is integrated and described.
 
     Parameters
     ----------
@@ -426,7 +402,7 @@ def steady_state(
     tol : float
         Convergence tolerance on the relative distance to the periodic orbit.
     max_periods : int
-        Give up (``converged=False``) after this many periods.
+        Give up (``status="not_converged"``) after this many periods.
     chunk : int
         Periods per integration call.
     rtol, atol : float
@@ -440,65 +416,66 @@ def steady_state(
     -------
     SteadyState
         If the ball leaves the model's domain on the way (detachment or the
-        equator), the result says so (``detached`` or ``equator``, ``t_event``) and
-        its numbers are NaN.
+        equator), or the integrator fails, ``status`` and ``message`` say so and the
+        numbers are NaN.
     """
-    omega = _check_positive("omega", omega)
-    tol = _check_positive("tol", tol)
-    rtol, atol = _check_positive("rtol", rtol), _check_positive("atol", atol)
+    omega = _positive("omega", omega)
+    tol = _positive("tol", tol)
+    rtol, atol = _positive("rtol", rtol), _positive("atol", atol)
     y = _check_state(y0)
     _check_contact(params, omega, y)
     if tol < 10 * rtol:
         raise ValueError(f"tol = {tol!r} must be at least 10 rtol = {10 * rtol!r}")
-    max_periods = _check_count("max_periods", max_periods, 20)
-    chunk = _check_count("chunk", chunk, 2)
-    samples = _check_count("samples", samples, 16)
+    max_periods = validation.count("max_periods", max_periods, 20)
+    chunk = validation.count("chunk", chunk, 2)
+    samples = validation.count("samples", samples, 16)
     period = 2 * math.pi / omega
-    history, distance, converged, periods = [], math.inf, False, 0
-    while periods < max_periods and not converged:
-        n = min(chunk, max_periods - periods)
-        boundaries = period * (periods + np.arange(n + 1))
-        result, status, t_event = _integrate(
-            params, omega, (boundaries[0], boundaries[-1]), y, rtol, atol, method, boundaries
-        )
+
+    def advance(y, first, n):
+        boundaries = period * (first + np.arange(n + 1))
+        run, status = _integrate(params, omega, boundaries[[0, -1]], y, rtol, atol, method,
+                                 boundaries)  # fmt: skip
         if status != COMPLETED:
-            return _left_domain(omega, period, periods, status, t_event)
-        samples_k = result.y.T  # the state at each period boundary
-        periods += n
-        y = samples_k[-1]
-        scale = np.ptp(result.sol(np.linspace(*boundaries[[0, -1]], 64 * n)), axis=1)
-        scale = np.where(scale > 0, scale, 1.0)
-        history.extend(np.max(np.abs(np.diff(samples_k, axis=0)) / scale, axis=1))
-        distance = _distance_to_orbit(history)
-        # converged on the estimate, or when a whole chunk changed by far less than tol
-        # (changes at the integrator's noise floor make the fitted contraction meaningless)
-        converged = distance < tol or max(history[-chunk:]) < 1e-2 * tol
+            return status, run.message, run.end, None, None, y
+        scale = np.ptp(run.solution(np.linspace(*boundaries[[0, -1]], 64 * n)), axis=1)
+        return status, run.message, None, run.y.T, scale, run.y[:, -1]
+
+    settled = settle(advance, y, tol=tol, max_periods=max_periods, chunk=chunk)
+    if settled.status not in (CONVERGED, NOT_CONVERGED):
+        return _no_numbers(omega, period, settled.periods, settled.status, settled.message,
+                           settled.t_event)  # fmt: skip
+    periods, y = settled.periods, settled.state
     t0 = periods * period
     t = t0 + np.linspace(0.0, period, samples + 1)
-    result, status, t_event = _integrate(params, omega, (t0, t0 + period), y, rtol, atol, method)
+    run, status = _integrate(params, omega, (t0, t0 + period), y, rtol, atol, method)
     if status != COMPLETED:
-        return _left_domain(omega, period, periods, status, t_event)
-    state = result.sol(t)
+        return _no_numbers(omega, period, periods, status, run.message, run.end)
+    state = run.solution(t)
     x_ddot, eta_ddot, mu, normal, _ = _derived(params, omega, t, state)
 
     def derived_at(s, index):
-        return _derived(params, omega, np.array([s]), result.sol(s)[:, None])[index][0]
+        return _derived(params, omega, np.array([s]), run.solution(s)[:, None])[index][0]
 
     def state_at(s, row):
-        return float(result.sol(s)[row])
+        return float(run.solution(s)[row])
 
     x_max = _refined_extreme(lambda s: state_at(s, 0), t, state[0], +1)
     x_min = _refined_extreme(lambda s: state_at(s, 0), t, state[0], -1)
     eta_max = _refined_extreme(lambda s: state_at(s, 2), t, state[2], +1)
     eta_min = _refined_extreme(lambda s: state_at(s, 2), t, state[2], -1)
     normal_min = _refined_extreme(lambda s: derived_at(s, 3), t, normal, -1)
-    detached = normal_min <= 0
-    mu_max = float("nan") if detached else _refined_extreme(lambda s: derived_at(s, 2), t, mu, +1)
+    if normal_min <= 0:  # between samples of the recorded period
+        return _no_numbers(omega, period, periods, DETACHED,
+                           f"the normal reaction falls to {normal_min:.3g} m g <= 0 within the "
+                           "steady period: the ball detaches (6.8), outside the model",
+                           None)  # fmt: skip
+    mu_max = _refined_extreme(lambda s: derived_at(s, 2), t, mu, +1)
+    series = dict(zip(("x", "x_dot", "eta", "eta_dot"), state, strict=True))
     return SteadyState(
-        omega, period, t, *state, x_ddot, eta_ddot, mu, normal,
-        x_amplitude=(x_max - x_min) / 2, eta_amplitude=(eta_max - eta_min) / 2,
-        mu_max=mu_max, normal_min=normal_min, detached=bool(detached), equator=False,
-        converged=converged, periods=periods, t_event=None, distance=float(distance),
+        omega=omega, period=period, t=t, **series, x_ddot=x_ddot, eta_ddot=eta_ddot, mu=mu,
+        normal=normal, x_amplitude=(x_max - x_min) / 2, eta_amplitude=(eta_max - eta_min) / 2,
+        mu_max=mu_max, normal_min=normal_min, status=settled.status, message=settled.message,
+        periods=periods, t_event=None, distance=float(settled.distance),
     )  # fmt: skip
 
 
@@ -515,6 +492,8 @@ class SteadyStateSweep:
         the ball left the model's domain.
     valid : ndarray of bool
         The motion stayed inside the model's domain.
+    status : ndarray of str
+        :attr:`SteadyState.status` at each frequency.
     converged : ndarray of bool
         The steady state converged within the tolerance.
     periods : ndarray of int
@@ -527,6 +506,7 @@ class SteadyStateSweep:
     mu_max: np.ndarray
     normal_min: np.ndarray
     valid: np.ndarray
+    status: np.ndarray
     converged: np.ndarray
     periods: np.ndarray
 
@@ -566,6 +546,7 @@ def steady_state_sweep(params, omega, *, progress=False, **options):
         mu_max=column("mu_max"),
         normal_min=column("normal_min"),
         valid=column("valid", bool),
+        status=column("status", object),
         converged=column("converged", bool),
         periods=column("periods", int),
     )

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..system import validation
 from ..system.params import Params
 from .nonlinear_tuning import nonlinear_peak
 from .optimal import tune
@@ -57,7 +58,7 @@ class DesignMap:
 def _peak_at(task):
     """One map point (module level, so that process and dask executors can send it)."""
     fields, band, n_omega = task
-    return nonlinear_peak(Params(**fields), band, n_omega)[0]
+    return nonlinear_peak(Params(**fields), band, n_omega).peak
 
 
 def _executor_of(executor):
@@ -87,7 +88,7 @@ def design_map(params, nu, detuning, force_g, *, band=(0.8, 1.25), n_omega=41, e
     band : (float, float)
         Band searched for the peak, as multiples of the actual omega0.
     n_omega : int
-        Frequencies per band.
+        Frequencies per band (>= 3).
     executor : concurrent.futures.Executor or dask.distributed.Client, optional
         Where the points run; default a local process pool (one worker per core).
     progress : bool
@@ -97,11 +98,11 @@ def design_map(params, nu, detuning, force_g, *, band=(0.8, 1.25), n_omega=41, e
     -------
     DesignMap
     """
-    nu, detuning, force_g = (
-        np.atleast_1d(np.asarray(a, dtype=float)) for a in (nu, detuning, force_g)
-    )
-    if np.any(nu <= 0) or np.any(detuning <= 0) or np.any(force_g < 0):
-        raise ValueError("design_map needs nu > 0, detuning > 0 and force_g >= 0")
+    nu = np.atleast_1d(validation.reals("nu", nu, low=0.0, low_open=True))
+    detuning = np.atleast_1d(validation.reals("detuning", detuning, low=0.0, low_open=True))
+    force_g = np.atleast_1d(validation.reals("force_g", force_g, low=0.0))
+    band = validation.band("band", band, unit="(multiples of omega0)")
+    n_omega = validation.count("n_omega", n_omega, minimum=3)  # as nonlinear_peak needs
     tunings = [tune(dataclasses.replace(params, nu=float(m)), "minimax") for m in nu]
     tasks, bare = [], []
     for (i, m), k, f in itertools.product(enumerate(nu), detuning, force_g):
@@ -110,7 +111,7 @@ def design_map(params, nu, detuning, force_g, *, band=(0.8, 1.25), n_omega=41, e
             rbar=tunings[i].rbar, n_eta=tunings[i].n_eta,
         )  # fmt: skip
         scaled_band = (band[0] * actual.omega0, band[1] * actual.omega0)
-        tasks.append((actual.as_dict(), scaled_band, int(n_omega)))
+        tasks.append((actual.as_dict(), scaled_band, n_omega))
         w0, n = actual.omega0, actual.n_x
         bare.append(actual.f0 / (2 * n * np.sqrt(w0**2 - n**2)) if n > 0 else np.inf)
     pool, owned = _executor_of(executor)

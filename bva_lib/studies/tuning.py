@@ -12,6 +12,7 @@ import dataclasses
 import numpy as np
 from scipy.optimize import brentq
 
+from ..system import validation
 from .linear import linear_amplitude
 
 __all__ = [
@@ -59,6 +60,7 @@ def fixed_point_heights(params, name, values):
     ndarray, shape (len(values), 2)
         Carrier amplitudes at omega1 and omega2, m (the curves A1, A2 of Figs. 2 and 3).
     """
+    validation.choice("name", name, [field.name for field in dataclasses.fields(params)])
     heights = []
     for value in np.atleast_1d(values):
         p = dataclasses.replace(params, **{name: float(value)})
@@ -79,11 +81,6 @@ def _roots_on_grid(function, grid):
         else:
             roots.append(brentq(function, a, b, xtol=1e-14, rtol=1e-13))
     return sorted(set(roots))
-
-
-def _require_absorber(params):
-    if params.nu == 0:
-        raise ValueError("tuning needs an absorber: Params.nu must be > 0")
 
 
 def equal_height_rbar(params, n_eta=None):
@@ -108,7 +105,7 @@ def equal_height_rbar(params, n_eta=None):
     ValueError
         If ``params.nu`` is 0 or there is no crossing.
     """
-    _require_absorber(params)
+    validation.absorber("tuning", params)
     n_eta = params.n_eta if n_eta is None else n_eta
     base = dataclasses.replace(params, n_eta=n_eta)
     scale = base.g / (1.4 * base.omega0**2)
@@ -138,7 +135,7 @@ def equal_height_n_eta(params, rbar=None):
         The crossings, 1/s, ascending (possibly empty). The search covers n_eta
         from 1e-6 to 1e3 times omega0.
     """
-    _require_absorber(params)
+    validation.absorber("tuning", params)
     rbar = params.rbar if rbar is None else rbar
     base = dataclasses.replace(params, rbar=rbar)
     grid = base.omega0 * np.geomspace(1e-6, 1e3, 1801)

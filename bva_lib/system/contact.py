@@ -22,6 +22,8 @@ friction coefficient exists (NaN).
 
 import numpy as np
 
+from .model import contact_forces
+
 __all__ = ["normal_reaction", "tangential_reaction", "required_friction"]
 
 
@@ -43,7 +45,9 @@ def normal_reaction(params, eta, eta_dot, x_ddot):
         detachment (6.8).
     """
     eta = np.asarray(eta, dtype=float)
-    return np.cos(eta) + (x_ddot * np.sin(eta) + params.rbar * eta_dot**2) / params.g
+    zero = np.zeros_like(eta)
+    normal, _ = contact_forces(params, (zero, eta), (zero, eta_dot), (x_ddot, zero))
+    return normal
 
 
 def tangential_reaction(params, eta, eta_dot, eta_ddot, x_ddot):

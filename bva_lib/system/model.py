@@ -1,47 +1,177 @@
-"""Nonlinear equations of motion (4.13)-(4.14) as a first-order system.
+"""The system's definition, written once: mass matrix, forces and the contact force.
 
-State vector ``y = (x, x_dot, eta, eta_dot)``: carrier displacement (m), its
-velocity (m/s), the ball's angle from the vertical (rad) and its rate (rad/s).
+Generalised coordinates ``q = (x, eta)``: the carrier's displacement (m) and the
+ball's angle from the vertical (rad); first-order state ``y = (x, x_dot, eta,
+eta_dot)``. Every solver of the library (time integration, harmonic balance,
+Floquet stability, the linearisation, the sliding model) takes its equations
+from the functions of this module, and nowhere else.
 
-The two second-order equations, with the dots the printed paper lost restored
-(see the notebook ``01_model``), are linear in the accelerations::
+**Newton-Euler form with the friction force free.** Per carrier mass (first
+row, the horizontal momentum of carrier and ball, (4.13)) and per ball mass
+(second row, the ball centre along the tangent tau = (-cos eta, sin eta)),
+with T = R_tau / m the tangential contact force per ball mass (m/s^2)::
 
-    (1 + nu) x'' - nu rbar cos(eta) eta''
-        = f0 sin(omega t) - 2 n_x x' - omega0^2 x - nu rbar sin(eta) eta'^2
-    cos(eta) x'' - 1.4 rbar eta''
-        = 2 n_eta rbar eta' + g sin(eta)
+    (1 + nu) x'' - nu rbar cos(eta) eta'' = f0 sin(omega t) - 2 n_x x' - omega0^2 x
+                                             - nu rbar sin(eta) eta'^2
+    -cos(eta) x'' + rbar eta''             = T - g sin(eta) - 2 n_eta rbar eta'
 
-The 2x2 mass matrix has determinant -rbar (1.4 (1 + nu) - nu cos^2 eta) < 0,
-so it is never singular and the accelerations follow by Cramer's rule.
+and the normal force per ball mass (6.4) and the ball's spin (u = r phi_dot,
+m/s, J = 0.4 m r^2)::
+
+    N = g cos(eta) + x'' sin(eta) + rbar eta'^2,        0.4 u' = T.
+
+**Rolling** (the paper's model): u = -rbar eta', so T = -0.4 rbar eta'' and the
+second row becomes -cos(eta) x'' + 1.4 rbar eta'' = -g sin(eta) - 2 n_eta rbar eta',
+which is (4.14) times -1. **Slipping** (:mod:`bva_lib.studies.sliding`): T = -s mu_k N
+with s the sign of the slip velocity. Both follow from :func:`free_equations` and
+:func:`normal_coefficients` with one term added to the mass matrix.
+
+The rolling mass matrix has determinant rbar (1.4 (1 + nu) - nu cos^2 eta) > 0,
+so it is never singular.
 """
+
+import math
 
 import numpy as np
 
-__all__ = ["accelerations", "rhs", "forcing", "energy", "power"]
+__all__ = [
+    "SPIN_INERTIA",
+    "LOAD",
+    "free_equations",
+    "normal_coefficients",
+    "mass_matrix",
+    "forces",
+    "residual",
+    "residual_partials",
+    "accelerations",
+    "rhs",
+    "scalar_rhs",
+    "linearisation",
+    "contact_forces",
+    "energy",
+    "power",
+]
+
+SPIN_INERTIA = 0.4
+"""The ball's moment of inertia about its centre per m r^2 (solid sphere, 2/5)."""
+
+LOAD = np.array([1.0, 0.0])
+"""Where the external force f0 sin(omega t) enters: the carrier row only."""
 
 
-def forcing(params, t, y, omega):
-    """Right-hand sides of (4.13)-(4.14) after moving the acceleration terms left.
+def _signals(q, qd):
+    x, eta = (np.asarray(v) * 1.0 for v in q)  # floats, or complex for complex steps
+    xd, etad = (np.asarray(v) * 1.0 for v in qd)
+    return x, eta, xd, etad
+
+
+def free_equations(params, t, q, qd, omega):
+    """Mass matrix and forces of carrier and ball centre with the friction force left free.
+
+    Parameters
+    ----------
+    params : Params
+    t : float or ndarray
+        Time, s.
+    q, qd : sequence of two float or ndarray
+        ``(x, eta)`` in m, rad and their rates in m/s, rad/s.
+    omega : float
+        Forcing frequency, rad/s.
 
     Returns
     -------
-    tuple of ndarray
-        ``(b_x, b_eta)`` in m/s^2: the mass matrix times (x'', eta'') equals them.
+    mass : ndarray, shape (..., 2, 2)
+        ``[[1 + nu, -nu rbar cos eta], [-cos eta, rbar]]``.
+    force : ndarray, shape (..., 2)
+        Right-hand sides in m/s^2, without the friction force T.
+    friction_row : ndarray, shape (2,)
+        Where T enters: ``(0, 1)`` (the ball-centre row only).
     """
-    x, xd, eta, etad = (np.asarray(v, dtype=float) for v in y)
     p = params
-    b_x = (
-        p.f0 * np.sin(omega * t)
-        - 2 * p.n_x * xd
-        - p.omega0**2 * x
-        - p.nu * p.rbar * np.sin(eta) * etad**2
-    )
-    b_eta = 2 * p.n_eta * p.rbar * etad + p.g * np.sin(eta)
-    return b_x, b_eta
+    x, eta, xd, etad = _signals(q, qd)
+    s, c = np.sin(eta), np.cos(eta)
+    shape = np.broadcast_shapes(np.shape(t), x.shape, eta.shape, xd.shape, etad.shape)
+    dtype = np.result_type(x, eta, xd, etad, float)  # complex for complex-step derivatives
+    mass = np.empty(shape + (2, 2), dtype=dtype)
+    mass[..., 0, 0] = 1 + p.nu
+    mass[..., 0, 1] = -p.nu * p.rbar * c
+    mass[..., 1, 0] = -c
+    mass[..., 1, 1] = p.rbar
+    force = np.empty(shape + (2,), dtype=dtype)
+    force[..., 0] = -2 * p.n_x * xd - p.omega0**2 * x - p.nu * p.rbar * s * etad**2
+    force[..., 1] = -p.g * s - 2 * p.n_eta * p.rbar * etad
+    force += LOAD * (p.f0 * np.sin(omega * np.asarray(t, dtype=float)))[..., None]
+    return mass, force, np.array([0.0, 1.0])
+
+
+def normal_coefficients(params, q, qd):
+    """The normal force per ball mass as ``N = n0 + n1 . q''`` (6.4).
+
+    Returns
+    -------
+    n0 : ndarray
+        ``g cos eta + rbar eta'^2``, m/s^2.
+    n1 : ndarray, shape (..., 2)
+        ``(sin eta, 0)``: the part proportional to the accelerations.
+    """
+    _, eta, _, etad = _signals(q, qd)
+    n0 = params.g * np.cos(eta) + params.rbar * etad**2
+    n1 = np.stack([np.sin(eta), np.zeros_like(eta)], axis=-1)
+    return n0, n1
+
+
+def mass_matrix(params, q):
+    """Mass matrix M(q) of the rolling model, shape (..., 2, 2).
+
+    The free matrix of :func:`free_equations` plus the spin's share 0.4 rbar in the
+    ball row (T = -0.4 rbar eta'' moved to the left).
+    """
+    zero = np.zeros_like(np.asarray(q[0], dtype=float))
+    mass, _, row = free_equations(params, 0.0, q, (zero, zero), 0.0)
+    mass[..., :, 1] += SPIN_INERTIA * params.rbar * row
+    return mass
+
+
+def forces(params, t, q, qd, omega):
+    """Forces f(t, q, q') of the rolling model, M(q) q'' = f, shape (..., 2), m/s^2."""
+    return free_equations(params, t, q, qd, omega)[1]
+
+
+def residual(params, t, q, qd, qdd, omega):
+    """r = M(q) q'' - f(t, q, q') of the rolling model, shape (..., 2), m/s^2."""
+    qdd = np.stack([np.asarray(v, dtype=float) for v in qdd], axis=-1)
+    mass = mass_matrix(params, q)
+    return np.einsum("...ij,...j->...i", mass, qdd) - forces(params, t, q, qd, omega)
+
+
+def residual_partials(params, t, q, qd, qdd, omega):
+    """Partial derivatives of :func:`residual` with respect to q, q' and q''.
+
+    Returns
+    -------
+    dr_dq, dr_dqd, dr_dqdd : ndarray, shape (..., 2, 2)
+        ``[..., i, j]`` is the derivative of residual i with respect to coordinate j
+        (``dr_dqdd`` is the mass matrix).
+    """
+    p = params
+    x, eta, xd, etad = _signals(q, qd)
+    xdd, etadd = (np.asarray(v, dtype=float) for v in qdd)
+    s, c = np.sin(eta), np.cos(eta)
+    shape = np.broadcast_shapes(np.shape(t), x.shape, eta.shape, xdd.shape, etadd.shape)
+    nr = p.nu * p.rbar
+    dq, dqd = np.zeros(shape + (2, 2)), np.zeros(shape + (2, 2))
+    dq[..., 0, 0] = p.omega0**2
+    dq[..., 0, 1] = nr * s * etadd + nr * c * etad**2
+    dq[..., 1, 1] = s * xdd + p.g * c
+    dqd[..., 0, 0] = 2 * p.n_x
+    dqd[..., 0, 1] = 2 * nr * s * etad
+    dqd[..., 1, 1] = 2 * p.n_eta * p.rbar
+    dqdd = np.broadcast_to(mass_matrix(p, (x, eta)), shape + (2, 2)).copy()
+    return dq, dqd, dqdd
 
 
 def accelerations(params, t, y, omega):
-    """Accelerations of the carrier and the ball from the nonlinear model.
+    """Accelerations of the carrier and the ball from the nonlinear rolling model.
 
     Parameters
     ----------
@@ -59,19 +189,15 @@ def accelerations(params, t, y, omega):
     x_ddot, eta_ddot : float or ndarray
         Carrier acceleration (m/s^2) and ball angular acceleration (rad/s^2).
     """
-    eta = np.asarray(y[2], dtype=float)
-    b_x, b_eta = forcing(params, t, y, omega)
-    c = np.cos(eta)
-    a11, a12 = 1 + params.nu, -params.nu * params.rbar * c
-    a21, a22 = c, -1.4 * params.rbar
-    det = a11 * a22 - a12 * a21
-    x_ddot = (b_x * a22 - a12 * b_eta) / det
-    eta_ddot = (a11 * b_eta - a21 * b_x) / det
-    return x_ddot, eta_ddot
+    x, xd, eta, etad = (np.asarray(v) * 1.0 for v in y)
+    mass = mass_matrix(params, (x, eta))
+    force = forces(params, t, (x, eta), (xd, etad), omega)
+    qdd = np.linalg.solve(mass, force[..., None])[..., 0]
+    return qdd[..., 0], qdd[..., 1]
 
 
 def rhs(t, y, params, omega):
-    """First-order right-hand side ``dy/dt`` for :func:`scipy.integrate.solve_ivp`.
+    """First-order right-hand side ``dy/dt`` of the rolling model.
 
     Parameters
     ----------
@@ -93,6 +219,108 @@ def rhs(t, y, params, omega):
     return np.array([y[1], x_ddot, y[3], eta_ddot])
 
 
+def scalar_rhs(params, omega, slip=None):
+    """A fast scalar form of the same equations for :func:`scipy.integrate.solve_ivp`.
+
+    The equations of :func:`free_equations` with the friction law closed, written
+    with ``math`` instead of NumPy (solve_ivp calls it once per stage). A test checks
+    it against the vectorised definition at random states.
+
+    Parameters
+    ----------
+    params : Params
+    omega : float
+        Forcing frequency, rad/s.
+    slip : float, optional
+        ``None``: rolling, T = -0.4 rbar eta''. A number ``s mu_k``: slipping with
+        T = -s mu_k N (s = +1 or -1 the sign of the slip velocity).
+
+    Returns
+    -------
+    callable
+        ``f(t, y) -> (x_ddot, eta_ddot, T, N)`` with ``y = (x, x_dot, eta, eta_dot, ...)``:
+        the accelerations (m/s^2, rad/s^2), and the tangential and normal contact forces
+        per ball mass (m/s^2).
+    """
+    p = params
+    a11, rbar, nu_rbar = 1 + p.nu, p.rbar, p.nu * p.rbar
+    w0_sq, two_nx, two_neta_rbar, g, f0 = p.omega0**2, 2 * p.n_x, 2 * p.n_eta * p.rbar, p.g, p.f0
+    spin = SPIN_INERTIA * rbar
+    sin, cos = math.sin, math.cos
+
+    def rolling(t, y):
+        x, xd, eta, etad = y[0], y[1], y[2], y[3]
+        s, c = sin(eta), cos(eta)
+        b_x = f0 * sin(omega * t) - two_nx * xd - w0_sq * x - nu_rbar * s * etad * etad
+        b_eta = -g * s - two_neta_rbar * etad
+        a12, a22 = -nu_rbar * c, rbar + spin
+        det = a11 * a22 + a12 * c
+        x_dd = (b_x * a22 - a12 * b_eta) / det
+        eta_dd = (a11 * b_eta + c * b_x) / det
+        return x_dd, eta_dd, -spin * eta_dd, g * c + x_dd * s + rbar * etad * etad
+
+    if slip is None:
+        return rolling
+    sm = float(slip)
+
+    def slipping(t, y):
+        x, xd, eta, etad = y[0], y[1], y[2], y[3]
+        s, c = sin(eta), cos(eta)
+        b_x = f0 * sin(omega * t) - two_nx * xd - w0_sq * x - nu_rbar * s * etad * etad
+        n0 = g * c + rbar * etad * etad
+        b_eta = -g * s - two_neta_rbar * etad - sm * n0
+        a12, a21 = -nu_rbar * c, -c + sm * s
+        det = a11 * rbar - a12 * a21
+        x_dd = (b_x * rbar - a12 * b_eta) / det
+        eta_dd = (a11 * b_eta - a21 * b_x) / det
+        normal = n0 + x_dd * s
+        return x_dd, eta_dd, -sm * normal, normal
+
+    return slipping
+
+
+def linearisation(params):
+    """Mass, damping and stiffness matrices of the rolling model about rest, and the load.
+
+    With q = (x, eta) small, M q'' + C q' + K q = b f(t) per unit force per carrier
+    mass f(t) (m/s^2), from :func:`residual_partials` at q = q' = q'' = 0.
+
+    Returns
+    -------
+    mass, damping, stiffness : ndarray, shape (2, 2)
+    load : ndarray, shape (2,)
+        :data:`LOAD`, ``(1, 0)``: the force acts on the carrier row.
+    """
+    zero = (0.0, 0.0)
+    stiffness, damping, mass = residual_partials(params, 0.0, zero, zero, zero, 0.0)
+    return mass, damping, stiffness, LOAD.copy()
+
+
+def contact_forces(params, q, qd, qdd):
+    """Normal and tangential contact forces on a rolling ball, per ball weight m g.
+
+    The normal force is (6.4); the tangential force is the one the ball's spin needs,
+    T = -0.4 rbar eta'' (which equals (6.5) with its sign corrected on a solution).
+
+    Parameters
+    ----------
+    params : Params
+    q, qd, qdd : sequence of two float or ndarray
+        ``(x, eta)``, their rates and accelerations.
+
+    Returns
+    -------
+    normal, tangential : float or ndarray
+        R_N / (m g) (1 for the ball at rest at the bottom, <= 0 means detachment) and
+        R_tau / (m g).
+    """
+    n0, n1 = normal_coefficients(params, q, qd)
+    xdd, etadd = (np.asarray(v, dtype=float) for v in qdd)
+    normal = (n0 + n1[..., 0] * xdd + n1[..., 1] * etadd) / params.g
+    tangential = -SPIN_INERTIA * params.rbar * etadd / params.g
+    return normal, tangential
+
+
 def energy(params, y):
     """Mechanical energy of carrier and ball per carrier mass, J/kg.
 
@@ -101,6 +329,9 @@ def energy(params, y):
 
         e = (1 + nu)/2 x'^2 - nu rbar cos(eta) x' eta' + 0.7 nu rbar^2 eta'^2
             + omega0^2 x^2 / 2 + nu g rbar (1 - cos eta)
+
+    An independent check of the equations: along a solution its rate equals
+    :func:`power`'s input minus dissipation.
 
     Parameters
     ----------

@@ -12,16 +12,21 @@ The notation follows the paper, equations (4.13)-(4.14):
 """
 
 import dataclasses
+import functools
 import math
-import numbers
+from typing import NamedTuple
 
-import numpy as np
+from . import validation
 
 __all__ = [
     "Params",
     "PAPER",
     "G",
     "FILE_KEYS",
+    "FieldInfo",
+    "quantity",
+    "field_info",
+    "units",
     "system_from",
     "is_paper",
     "read_params_file",
@@ -31,21 +36,107 @@ __all__ = [
 G = 9.81
 """Gravitational acceleration used by the paper, m/s^2."""
 
-# field name -> (lower bound, zero allowed, description of the allowed range)
-_RANGES = {
-    "omega0": (0.0, False, "omega0 > 0 rad/s"),
-    "nu": (0.0, True, "nu >= 0 (0 means no absorber)"),
-    "n_x": (0.0, True, "n_x >= 0 1/s"),
-    "f0": (0.0, True, "f0 >= 0 m/s^2"),
-    "rbar": (0.0, False, "rbar > 0 m"),
-    "n_eta": (0.0, True, "n_eta >= 0 1/s"),
-    "g": (0.0, False, "g > 0 m/s^2"),
-}
+
+# ---------------------------------------------------------------------------- field metadata
+
+
+class FieldInfo(NamedTuple):
+    """What the metadata of a dataclass field says about it (see :func:`quantity`).
+
+    Attributes
+    ----------
+    name : str
+        The field.
+    unit : str
+        Its unit, "" for dimensionless.
+    description : str
+        A few words on what it is, for help texts and tables.
+    low : float or None
+        Lower bound of the allowed values; None for none (an output, say).
+    low_open : bool
+        The bound itself is excluded (``> low``; else ``>= low``).
+    """
+
+    name: str
+    unit: str
+    description: str
+    low: float | None
+    low_open: bool
+
+    def check(self, value, owner=""):
+        """``value`` as a float in this field's range (:func:`validation.real`).
+
+        The message names the field as ``<owner>.<name>`` when ``owner`` is given.
+        """
+        name = f"{owner}.{self.name}" if owner else self.name
+        return validation.real(name, value, low=self.low, low_open=self.low_open, unit=self.unit)
+
+
+def quantity(unit, description, *, low=None, low_open=False, **field_options):
+    """A :func:`dataclasses.field` carrying its unit, description and allowed range.
+
+    Parameters
+    ----------
+    unit : str
+        The unit, "" for dimensionless.
+    description : str
+        A few words on what the field is.
+    low : float, optional
+        Lower bound (None: none).
+    low_open : bool
+        Exclude the bound itself.
+    **field_options
+        Passed on to :func:`dataclasses.field` (``default``, ...).
+    """
+    metadata = {"unit": unit, "description": description, "low": low, "low_open": low_open}
+    return dataclasses.field(metadata=metadata, **field_options)
+
+
+@functools.cache
+def _infos(cls):
+    """The :class:`FieldInfo` of every field of the dataclass ``cls``, by name."""
+    infos = {}
+    for field in dataclasses.fields(cls):
+        meta = field.metadata
+        infos[field.name] = FieldInfo(
+            field.name,
+            meta["unit"],
+            meta["description"],
+            meta.get("low"),
+            meta.get("low_open", False),
+        )
+    return infos
+
+
+def field_info(name, cls=None):
+    """The unit, description and range of the field ``name`` of ``cls`` (default :class:`Params`).
+
+    Raises
+    ------
+    ValueError
+        For a name that is not a field of ``cls``, listing the fields.
+    """
+    infos = _infos(cls or Params)
+    if name not in infos:
+        raise ValueError(f"unknown field {name!r} (fields: {', '.join(infos)})")
+    return infos[name]
+
+
+def units(cls=None):
+    """The unit of every field of ``cls`` (default :class:`Params`), by name, in field order."""
+    return {name: info.unit for name, info in _infos(cls or Params).items()}
+
+
+# ---------------------------------------------------------------------------- the system
 
 
 @dataclasses.dataclass(frozen=True)
 class Params:
     """Parameters of the carrier body with a ball vibration absorber.
+
+    Each field's unit, description and allowed range are its metadata
+    (:func:`field_info`, :func:`units`); the command line, the explorer and the
+    tables read them from there.
 
     Parameters
     ----------
@@ -71,24 +162,17 @@ class Params:
         message names the field, the value and the allowed range.
     """
 
-    omega0: float
-    nu: float
-    n_x: float
-    f0: float
-    rbar: float
-    n_eta: float
-    g: float = G
+    omega0: float = quantity("rad/s", "carrier frequency sqrt(k/M)", low=0.0, low_open=True)
+    nu: float = quantity("", "mass ratio m/M of ball to carrier", low=0.0)
+    n_x: float = quantity("1/s", "carrier damping C_x/(2M)", low=0.0)
+    f0: float = quantity("m/s^2", "force per carrier mass F0/M", low=0.0)
+    rbar: float = quantity("m", "cavity radius minus ball radius R - r", low=0.0, low_open=True)
+    n_eta: float = quantity("1/s", "absorber damping C_eta/(2m)", low=0.0)
+    g: float = quantity("m/s^2", "gravitational acceleration", low=0.0, low_open=True, default=G)
 
     def __post_init__(self):
-        for name, (lower, zero_ok, allowed) in _RANGES.items():
-            value = getattr(self, name)
-            if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
-                raise ValueError(f"Params.{name} must be a real number ({allowed}), got {value!r}")
-            value = float(value)
-            bad = not math.isfinite(value) or value < lower or (value == lower and not zero_ok)
-            if bad:
-                raise ValueError(f"Params.{name} = {value!r} is out of range: need {allowed}")
-            object.__setattr__(self, name, value)
+        for name, info in _infos(type(self)).items():
+            object.__setattr__(self, name, info.check(getattr(self, name), "Params"))
 
     @property
     def omega_abs(self):
@@ -168,12 +252,8 @@ def read_params_file(path):
 
 
 def force_from_g(f0_g, g):
-    """The force per carrier mass f0 = f0_g g, m/s^2, with f0_g checked."""
-    if isinstance(f0_g, bool) or not isinstance(f0_g, numbers.Real):
-        raise ValueError(f"f0_g must be a real number >= 0, got {f0_g!r}")
-    if not (math.isfinite(f0_g) and f0_g >= 0):
-        raise ValueError(f"f0_g = {f0_g!r} is out of range: need f0_g >= 0")
-    return float(f0_g) * g
+    """The force per carrier mass f0 = f0_g g, m/s^2, with f0_g checked (>= 0)."""
+    return validation.real("f0_g", f0_g, low=0.0) * g
 
 
 def system_from(overrides=None, base=None):

@@ -1,10 +1,10 @@
 """Checks of user input, with one set of type rules for the whole library.
 
 A real number is an ``int`` or ``float`` (NumPy scalars included) that is not a
-``bool``; it must be finite. A count is an integer that is not a ``bool``. Every
-error is a :class:`ValueError` whose message names the parameter, the value and
-the allowed range, so that the command line, the widgets and the notebooks can
-show it as it is.
+``bool``; it must be finite. Arrays of reals follow the same rules entry by
+entry. A count is an integer that is not a ``bool``. Every error is a
+:class:`ValueError` whose message names the parameter, the value and the allowed
+range, so that the command line, the widgets and the notebooks can show it as it is.
 """
 
 import math
@@ -12,7 +12,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["real", "count", "choice", "frequencies", "state"]
+__all__ = ["real", "count", "choice", "frequencies", "reals", "band", "absorber", "state"]
 
 
 def _is_real(value):
@@ -55,8 +55,8 @@ def real(name, value, *, low=None, high=None, low_open=False, high_open=False, u
         ``"<name> must be a real number <range>, got <value>"`` or
         ``"<name> = <value> is out of range: need <name> <range>"``.
     """
-    allowed = _range_text(low, high, low_open, high_open, unit)
     if not _is_real(value):
+        allowed = _range_text(low, high, low_open, high_open, unit)
         raise ValueError(f"{name} must be a real number ({name} {allowed}), got {value!r}")
     value = float(value)
     bad = not math.isfinite(value)
@@ -65,6 +65,7 @@ def real(name, value, *, low=None, high=None, low_open=False, high_open=False, u
     if high is not None:
         bad = bad or value > high or (high_open and value == high)
     if bad:
+        allowed = _range_text(low, high, low_open, high_open, unit)
         raise ValueError(f"{name} = {value!r} is out of range: need {name} {allowed}")
     return value
 
@@ -92,11 +93,38 @@ def choice(name, value, allowed):
     return value
 
 
+def _real_array(values):
+    """``values`` as a float array if it holds only real numbers (no bools), else None."""
+    try:
+        raw = np.asarray(values)
+    except (TypeError, ValueError):  # ragged nesting
+        return None
+    if raw.dtype.kind not in "iuf":  # bools, text, objects
+        return None
+    if not isinstance(values, np.ndarray):  # a list may mix bools into numbers
+        entries = np.asarray(values, dtype=object).flat
+        if any(isinstance(entry, bool | np.bool_) for entry in entries):
+            return None
+    return raw.astype(float)
+
+
+def _within(array, low, high, low_open, high_open):
+    """True when every entry of ``array`` is finite and inside the bounds."""
+    good = np.isfinite(array)
+    if low is not None:
+        good &= (array > low) if low_open else (array >= low)
+    if high is not None:
+        good &= (array < high) if high_open else (array <= high)
+    return bool(np.all(good))
+
+
 def frequencies(name, values, *, allow_zero=False):
     """A non-empty 1-D float array of finite frequencies (> 0, or >= 0), rad/s."""
-    array = np.atleast_1d(np.asarray(values, dtype=float))
-    bad = array.size == 0 or array.ndim != 1 or not np.all(np.isfinite(array))
-    bad = bad or np.any(array < 0) or (not allow_zero and np.any(array == 0))
+    array = _real_array(values)
+    if array is not None:
+        array = np.atleast_1d(array)
+    bad = array is None or array.size == 0 or array.ndim != 1
+    bad = bad or not _within(array, 0.0, None, not allow_zero, False)
     if bad:
         need = ">= 0" if allow_zero else "> 0"
         raise ValueError(
@@ -104,6 +132,51 @@ def frequencies(name, values, *, allow_zero=False):
             f"got {values!r}"
         )
     return array
+
+
+def reals(name, values, *, low=None, high=None, low_open=False, high_open=False, unit=""):
+    """``values`` (a number or an array of any shape) as a float array inside the bounds.
+
+    The array counterpart of :func:`real`, with the same type rules (bools and text
+    refused) and bounds.
+
+    Raises
+    ------
+    ValueError
+        ``"<name> must hold finite real numbers (<name> <range>), got <values>"``.
+    """
+    array = _real_array(values)
+    if array is None or not _within(array, low, high, low_open, high_open):
+        allowed = _range_text(low, high, low_open, high_open, unit)
+        raise ValueError(
+            f"{name} must hold finite real numbers ({name} {allowed}), got {values!r}"
+        )
+    return array
+
+
+def band(name, value, *, unit="rad/s"):
+    """A pair ``(low, high)`` of finite real numbers with ``0 < low < high``, as floats.
+
+    Raises
+    ------
+    ValueError
+        ``"<name> must be (low, high) with 0 < low < high <unit>, got <value>"``.
+    """
+    try:
+        low, high = value
+    except (TypeError, ValueError):
+        low = high = None
+    if not (_is_real(low) and _is_real(high) and 0 < low < high and math.isfinite(high)):
+        unit = f" {unit}" if unit else ""
+        raise ValueError(f"{name} must be (low, high) with 0 < low < high{unit}, got {value!r}")
+    return float(low), float(high)
+
+
+def absorber(who, params):
+    """``params`` if it has a ball (``nu > 0``); else a ValueError saying ``who`` needs one."""
+    if not params.nu > 0:
+        raise ValueError(f"{who} needs an absorber: Params.nu must be > 0, got {params.nu!r}")
+    return params
 
 
 def state(name, value, size, labels):

@@ -1,0 +1,98 @@
+"""Time integration with the model's domain limits as terminal events.
+
+:func:`integrate` wraps :func:`scipy.integrate.solve_ivp`: each limit of the
+model's domain is a named event function that falls through zero when the limit
+is crossed; the integration stops at the first one and the result names it,
+instead of returning states outside the model. An integrator failure is reported
+as such (``status="failed"``), never as a domain exit.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+__all__ = ["Integration", "integrate", "COMPLETED", "FAILED"]
+
+COMPLETED, FAILED = "completed", "failed"
+
+
+@dataclass(frozen=True)
+class Integration:
+    """The outcome of :func:`integrate`.
+
+    Attributes
+    ----------
+    status : str
+        ``"completed"`` (reached the end of the span), the name of the event that
+        stopped the integration, or ``"failed"`` (the integrator gave up).
+    message : str
+        A sentence on how it ended.
+    t_event : float or None
+        When the event occurred, s.
+    t, y : ndarray
+        The integrator's output times and states (at ``t_eval`` when given).
+    solution : OdeSolution or None
+        Dense output over the integrated span.
+    """
+
+    status: str
+    message: str
+    t_event: float | None
+    t: np.ndarray
+    y: np.ndarray
+    solution: object = field(repr=False)
+
+    @property
+    def success(self):
+        """True when the whole span was integrated."""
+        return self.status == COMPLETED
+
+    @property
+    def end(self):
+        """The last time integrated, s."""
+        return float(self.t[-1]) if self.t_event is None else self.t_event
+
+
+def integrate(rhs, t_span, y0, *, events=None, rtol=1e-10, atol=1e-12, method="DOP853",
+              t_eval=None):  # fmt: skip
+    """Integrate dy/dt = rhs(t, y) over ``t_span``, stopping at the first domain event.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(t, y)`` for :func:`scipy.integrate.solve_ivp`.
+    t_span : (float, float)
+        Start and end times, s.
+    y0 : array_like
+        Initial state.
+    events : dict, optional
+        ``{name: (function, message)}``: ``function(t, y)`` is positive inside the
+        domain and crosses zero downwards at its limit; ``message`` is a format
+        string with ``{t}`` describing the exit.
+    rtol, atol, method, t_eval
+        As in :func:`scipy.integrate.solve_ivp`.
+
+    Returns
+    -------
+    Integration
+    """
+    events = events or {}
+    functions = []
+    for function, _ in events.values():
+        function.terminal, function.direction = True, -1
+        functions.append(function)
+    result = solve_ivp(rhs, t_span, y0, method=method, rtol=rtol, atol=atol,
+                       events=functions or None, dense_output=True, t_eval=t_eval)  # fmt: skip
+    if result.status < 0:
+        return Integration(FAILED, f"the integrator failed at t = {result.t[-1]:.6g} s: "
+                           f"{result.message}", None, result.t, result.y, result.sol)  # fmt: skip
+    status, t_event = COMPLETED, None
+    for name, times in zip(events, result.t_events or [], strict=True):
+        if len(times) and (t_event is None or times[0] < t_event):
+            status, t_event = name, float(times[0])
+    if status == COMPLETED:
+        message = f"completed: t = {result.t[-1]:.6g} s inside the model's domain"
+    else:
+        message = events[status][1].format(t=t_event)
+    return Integration(status, message, t_event, result.t, result.y, result.sol)
