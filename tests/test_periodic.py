@@ -28,6 +28,7 @@ FOLDING = dataclasses.replace(PAPER, n_eta=0.03, f0=0.02 * 9.81)
     ("params", "omegas"),
     [(PAPER, [1.05, 1.2, 1.3641441, 1.55]), (OTHER, [1.8, 2.15, 2.5])],
 )
+@pytest.mark.slow
 def test_frequency_response_agrees_with_brute_force(params, omegas):
     response = frequency_response(params, omegas)
     assert response.valid.all() and response.stable.all() and not response.coexisting.any()
@@ -108,6 +109,7 @@ def test_folds_are_followed_and_the_middle_branch_is_unstable():
     assert sorted(o.stable for o in orbits) == [False, True, True]
 
 
+@pytest.mark.slow
 def test_up_and_down_sweeps_land_on_the_coexisting_orbits():
     """Brute force, hysteresis: sweep up and down, each frequency starting from the last state."""
     hb = HarmonicBalance(FOLDING)

@@ -47,6 +47,7 @@ def test_paper_friction_at_omega2(paper_steady):
     ("params", "omega"),
     [(PAPER, 1.1), (PAPER, OMEGA2), (PAPER, 1.325), (PAPER, 1.4), (OTHER, 1.9), (OTHER, 2.3)],
 )
+@pytest.mark.slow
 def test_steady_state_agrees_with_brute_force(params, omega):
     s = steady_state(params, omega)
     amplitude, mu_max, normal_min, _ = brute_force(params, omega, periods=400)
@@ -56,6 +57,7 @@ def test_steady_state_agrees_with_brute_force(params, omega):
     assert s.normal_min == pytest.approx(normal_min, rel=1e-4)
 
 
+@pytest.mark.slow
 def test_sweep_is_the_steady_states_and_matches_brute_force():
     omega = np.array([1.8, 2.1, 2.4])
     sweep = steady_state_sweep(OTHER, omega)
@@ -74,6 +76,7 @@ def test_sweep_marks_the_domain_exit():
 
 
 @pytest.mark.parametrize("omega", [0.9, 1.16, 1.3, 1.37, 1.6])
+@pytest.mark.slow
 def test_small_force_matches_linear_afc(omega):
     # the check: at 0.001 g within 0.5 %
     weak = dataclasses.replace(PAPER, f0=0.001 * 9.81)

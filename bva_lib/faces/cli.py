@@ -34,7 +34,7 @@ from ..studies.steady import simulate, steady_state
 from ..system import validation
 from ..system.params import FILE_KEYS, PAPER, field_info, load_params, system_from, units
 
-__all__ = ["main", "build_parser", "system_from_args", "to_json"]
+__all__ = ["main", "build_parser", "system_from_args", "to_json", "UsageError"]
 
 PROG = "bva"
 

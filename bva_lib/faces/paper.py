@@ -62,6 +62,7 @@ PAPER_VALUES = {
         PaperValue("reduction", "reduction of the resonant amplitude", 3.5, 1, "", "Sec. VII"),
     ]
 }
+"""The paper's printed numbers by key."""
 
 
 @dataclass(frozen=True)

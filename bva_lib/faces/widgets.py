@@ -12,7 +12,7 @@
 * the friction coefficient mu(omega) needed for pure rolling in those steady states.
 
 The two nonlinear views take from a tenth of a second to a few seconds; while they
-compute, :attr:`Explorer.status` says so. The figures are PNG images in
+compute, the ``status`` line of :class:`Explorer` says so. The figures are PNG images in
 ``ipywidgets.Image`` widgets, so a notebook saved with its widget state shows them
 without a kernel (the static book), and the same code runs in JupyterLab and Voila.
 

@@ -19,6 +19,7 @@ from .response import frequency_response
 __all__ = ["AbsorberDesign", "size_absorber", "DENSITIES", "DENSITY_UNIT"]
 
 DENSITY_UNIT = "kg/m^3"
+"""The unit of the densities."""
 
 DENSITIES = {"steel": 7850.0, "cast iron": 7200.0, "concrete": 2400.0, "lead": 11340.0}
 """Typical densities of ball materials, kg/m^3 (:data:`DENSITY_UNIT`)."""

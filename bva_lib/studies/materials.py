@@ -60,5 +60,5 @@ FRICTION_PAIRS = [
         "shear-friction design value",
     ),
 ]
-"""Common pairs, weakest first: Table 5.2 of Serway and Beichner (dry unless noted) and
+"""Common pairs, weakest first, from Table 5.2 of Serway and Beichner (dry unless noted) and
 the shear-friction coefficients of ACI 318-19, Table 22.9.4.2 (normalweight concrete)."""

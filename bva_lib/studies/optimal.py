@@ -44,6 +44,7 @@ __all__ = [
 ]
 
 METHODS = ("graphical", "minimax", "h2", "den_hartog", "nishihara_asami", "ioi_ikeda")
+"""The methods of :func:`tune`."""
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,7 @@ class TuningResult:
         How the setting was found.
     mean_square : float
         Mean-square carrier displacement per unit white-noise intensity of F0/M,
-        m^2 / (m^2 s^-3), from :func:`mean_square_response`.
+        m^2 / (m^2 s^-3), from :func:`~bva_lib.studies.optimal.mean_square_response`.
     """
 
     rbar: float
@@ -169,7 +170,7 @@ def mean_square_response(params):
     """Stationary mean square of x under a white-noise force per carrier mass, unit intensity.
 
     Solves A P + P A^T + B B^T = 0 and returns P[0, 0], which equals
-    (1 / 2 pi) times the integral of |X(omega) / f0|^2 over all real frequencies.
+    (1 / 2 pi) times the integral of ``|X(omega) / f0|^2`` over all real frequencies.
     """
     a, b = _state_space(params)
     if np.max(np.linalg.eigvals(a).real) >= 0:
@@ -243,7 +244,7 @@ def tune(params, method="minimax"):
         The system; ``rbar`` and ``n_eta`` are used only as the graphical method's
         starting ``n_eta``.
     method : str
-        One of :data:`METHODS`.
+        One of :data:`~bva_lib.studies.optimal.METHODS`.
 
     Returns
     -------

@@ -54,13 +54,13 @@ class PeriodicOrbit:
     x_amplitude, eta_amplitude : float
         Half peak-to-peak of x (m) and eta (rad).
     eta_max : float
-        Largest |eta| over the period, rad.
+        Largest ``|eta|`` over the period, rad.
     mu_max : float
         Largest friction ratio needed for rolling (6.7); NaN if the orbit is invalid.
     normal_min : float
         Smallest normal reaction per ball weight.
     valid : bool
-        The orbit stays inside the model's domain (|eta| < pi/2 and R_N > 0).
+        The orbit stays inside the model's domain (``|eta|`` < pi/2 and R_N > 0).
     multipliers : ndarray of complex, shape (4,)
         Floquet multipliers.
     stable : bool
@@ -297,17 +297,17 @@ class FrequencyResponse:
 
     @property
     def valid(self):
-        """Per frequency: numbers inside the model's domain (``status == "ok"``)."""
+        """Per frequency, numbers inside the model's domain (``status == "ok"``)."""
         return self.status == OK
 
     @property
     def left_domain(self):
-        """Per frequency: the ball leaves the model's domain (equator or detachment)."""
+        """Per frequency, the ball leaves the model's domain (equator or detachment)."""
         return (self.status == EQUATOR) | (self.status == DETACHED)
 
     @property
     def solver_failed(self):
-        """Per frequency: no solution was found (a numerical failure)."""
+        """Per frequency, no solution was found (a numerical failure)."""
         return self.status == SOLVER_FAILED
 
     @property
@@ -398,7 +398,7 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
     the requested range), every solution on it is found at each requested frequency,
     and the stable one is taken. Where several stable solutions coexist, or where
     none is stable, or where the orbit comes close to the model's limits (normal
-    reaction below 0.5 m g or |eta| above 1 rad), the choice is settled by
+    reaction below 0.5 m g or ``|eta|`` above 1 rad), the choice is settled by
     integrating from rest (:func:`bva_lib.steady_state`), which is also how a
     transient that leaves the model's domain is caught.
 

@@ -7,7 +7,7 @@ ball's surface), and the contact obeys Coulomb's law with a static coefficient
 
 - **stick** (rolling): the slip velocity v = rbar eta_dot + u is zero and the
   friction force is whatever rolling needs, R_tau = -0.4 m rbar eta'', as long as
-  |R_tau| <= mu_s R_N;
+  ``|R_tau|`` <= mu_s R_N;
 - **slip**: R_tau = -mu_k R_N sign(v), opposing the slip, and the spin follows
   0.4 u' = R_tau / m.
 
@@ -16,7 +16,7 @@ normal force (6.4) unchanged; they are defined once, in
 :mod:`bva_lib.system.model` (:func:`~bva_lib.system.model.free_equations`,
 :func:`~bva_lib.system.model.scalar_rhs` with ``slip=``), and taken from there.
 
-Stick turns into slip when |R_tau| reaches mu_s R_N; slip turns into stick when
+Stick turns into slip when ``|R_tau|`` reaches mu_s R_N; slip turns into stick when
 v reaches zero and rolling then needs no more than mu_s R_N (otherwise the ball
 slips on, in the direction the friction cannot hold). Both transitions are
 integration events, located exactly; so are the cavity's equator and
@@ -270,7 +270,7 @@ def simulate_sliding(params, omega, t_end, mu_s, mu_k, y0=(0.0, 0.0, 0.0, 0.0), 
     mu_s, mu_k : float
         Static and kinetic friction coefficients, 0 <= mu_k <= mu_s.
     y0 : sequence of 4 floats
-        Initial ``(x, x_dot, eta, eta_dot)``, |eta| < pi/2; default rest.
+        Initial ``(x, x_dot, eta, eta_dot)``, ``|eta|`` < pi/2; default rest.
     spin0 : float, optional
         Initial spin speed u = r phi_dot, m/s; default -rbar eta_dot (rolling).
     rtol, atol, method, samples_per_period

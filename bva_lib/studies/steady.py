@@ -7,7 +7,7 @@ motion: amplitudes, the friction needed for pure rolling (6.7) and the normal
 reaction (6.4).
 
 The model holds while the ball stays below the cavity's equator
-(|eta| < pi/2) and pressed against its surface (R_N > 0). Both limits are
+(``|eta|`` < pi/2) and pressed against its surface (R_N > 0). Both limits are
 integration events: when one is reached the integration stops there and the
 result says which and when, instead of returning numbers outside the model.
 """
@@ -65,7 +65,7 @@ def domain_events(contact_of):
     Returns
     -------
     dict
-        ``{"equator": ..., "detached": ...}``: |eta| reaching pi/2 and the normal
+        ``{"equator": ..., "detached": ...}``: ``|eta|`` reaching pi/2 and the normal
         reaction reaching zero, with their messages.
     """
 
@@ -126,7 +126,7 @@ class Simulation:
     tangential : ndarray
         Tangential reaction per ball weight, R_tau / (m g), (6.5) corrected.
     status : str
-        ``"completed"`` (reached ``t_end``), ``"equator"`` (|eta| reached pi/2),
+        ``"completed"`` (reached ``t_end``), ``"equator"`` (``|eta|`` reached pi/2),
         ``"detached"`` (R_N reached 0) or ``"solver_failed"`` (the integrator gave up);
         in the last three cases the samples stop there.
     message : str
@@ -206,7 +206,7 @@ def simulate(
     t_end : float
         End time, s (> 0); the integration starts at t = 0.
     y0 : sequence of 4 floats
-        Initial state ``(x, x_dot, eta, eta_dot)`` in m, m/s, rad, rad/s, |eta| < pi/2.
+        Initial state ``(x, x_dot, eta, eta_dot)`` in m, m/s, rad, rad/s, ``|eta|`` < pi/2.
         Default: rest, the paper's set-up.
     rtol, atol : float
         Tolerances of :func:`scipy.integrate.solve_ivp`.
@@ -225,7 +225,7 @@ def simulate(
     ------
     ValueError
         For a non-positive or non-finite ``omega``, ``t_end``, ``rtol`` or ``atol``,
-        or a ``y0`` that is not 4 finite numbers with |eta| < pi/2.
+        or a ``y0`` that is not 4 finite numbers with ``|eta|`` < pi/2.
     """
     omega = _positive("omega", omega)
     t_end = _positive("t_end", t_end)
@@ -324,7 +324,7 @@ class SteadyState:
 
     @property
     def equator(self):
-        """|eta| reached pi/2."""
+        """``|eta|`` reached pi/2."""
         return self.status == EQUATOR
 
     @property
@@ -334,7 +334,7 @@ class SteadyState:
 
     @property
     def solver_failed(self):
-        """The integrator gave up: a numerical failure, not a property of the motion."""
+        """The integrator gave up; a numerical failure, not a property of the motion."""
         return self.status == SOLVER_FAILED
 
 
@@ -493,7 +493,7 @@ class SteadyStateSweep:
     valid : ndarray of bool
         The motion stayed inside the model's domain.
     status : ndarray of str
-        :attr:`SteadyState.status` at each frequency.
+        ``status`` of :class:`SteadyState` at each frequency.
     converged : ndarray of bool
         The steady state converged within the tolerance.
     periods : ndarray of int

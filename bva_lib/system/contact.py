@@ -11,11 +11,11 @@ centre moves relative to the cavity when eta_dot > 0::
     R_tau / m = g sin(eta) - x'' cos(eta) + rbar eta'' + 2 n_eta rbar eta'    (6.5)
 
 and, by the ball's equation of motion, R_tau = -0.4 m rbar eta''. Pure rolling
-needs |R_tau| <= mu R_N with R_N > 0, so the least friction coefficient is (6.7)::
+needs ``|R_tau|`` <= mu R_N with R_N > 0, so the least friction coefficient is (6.7)::
 
     mu = |0.4 eta'' cos eta| / (g/rbar + 1.4 eta'' sin eta + 2 n_eta eta' sin eta + eta'^2 cos eta)
 
-The denominator is R_N cos(eta) / (m rbar): for |eta| < pi/2 it has the sign of
+The denominator is R_N cos(eta) / (m rbar): for ``|eta|`` < pi/2 it has the sign of
 R_N, so a non-positive denominator means the ball has left the surface and no
 friction coefficient exists (NaN).
 """
@@ -85,14 +85,14 @@ def required_friction(params, eta, eta_dot, eta_ddot):
     params : Params
     eta, eta_dot, eta_ddot : float or ndarray
         Ball angle (rad), rate (rad/s) and angular acceleration (rad/s^2) on a
-        solution of the equations of motion, |eta| < pi/2.
+        solution of the equations of motion, ``|eta|`` < pi/2.
 
     Returns
     -------
     float or ndarray
-        |R_tau| / R_N, dimensionless; NaN where the normal reaction is not positive
+        ``|R_tau|`` / R_N, dimensionless; NaN where the normal reaction is not positive
         (the ball has left the surface: no friction coefficient keeps it rolling) and
-        where |eta| >= pi/2 (outside the model).
+        where ``|eta|`` >= pi/2 (outside the model).
     """
     eta = np.asarray(eta, dtype=float)
     p = params

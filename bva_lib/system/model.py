@@ -56,7 +56,7 @@ SPIN_INERTIA = 0.4
 """The ball's moment of inertia about its centre per m r^2 (solid sphere, 2/5)."""
 
 LOAD = np.array([1.0, 0.0])
-"""Where the external force f0 sin(omega t) enters: the carrier row only."""
+"""Where the external force f0 sin(omega t) enters, the carrier row only."""
 
 
 def _signals(q, qd):
@@ -105,7 +105,7 @@ def free_equations(params, t, q, qd, omega):
 
 
 def normal_coefficients(params, q, qd):
-    """The normal force per ball mass as ``N = n0 + n1 . q''`` (6.4).
+    """The normal force per ball mass as ``N = n0 + n1 @ q''`` (6.4).
 
     Returns
     -------

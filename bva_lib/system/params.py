@@ -64,7 +64,7 @@ class FieldInfo(NamedTuple):
     low_open: bool
 
     def check(self, value, owner=""):
-        """``value`` as a float in this field's range (:func:`validation.real`).
+        """``value`` as a float in this field's range (:func:`bva_lib.system.validation.real`).
 
         The message names the field as ``<owner>.<name>`` when ``owner`` is given.
         """
@@ -135,8 +135,8 @@ class Params:
     """Parameters of the carrier body with a ball vibration absorber.
 
     Each field's unit, description and allowed range are its metadata
-    (:func:`field_info`, :func:`units`); the command line, the explorer and the
-    tables read them from there.
+    (:func:`~bva_lib.system.params.field_info`, :func:`~bva_lib.system.params.units`);
+    the command line, the explorer and the tables read them from there.
 
     Parameters
     ----------
@@ -185,12 +185,12 @@ class Params:
 
 
 PAPER = Params(omega0=1.3, nu=0.05, n_x=0.03, f0=0.03 * G, rbar=4.559, n_eta=0.18)
-"""The paper's system, section V: omega0 = 1.3 rad/s, F0/M = 0.03 g, nu = 0.05,
+"""The paper's system, section V, with omega0 = 1.3 rad/s, F0/M = 0.03 g, nu = 0.05,
 n_x = 0.03 1/s, and the optimum rbar = 4.559 m, n_eta = 0.18 1/s."""
 
 
 FILE_KEYS = ("omega0", "nu", "n_x", "f0", "f0_g", "rbar", "n_eta", "g")
-"""Keys of a parameter file: the fields of :class:`Params`, with the force given either as
+"""Keys of a parameter file, the fields of :class:`Params`, with the force given either as
 ``f0`` (m/s^2) or as ``f0_g`` (a multiple of g)."""
 
 FORCE_KEYS = ("f0", "f0_g")
@@ -265,8 +265,9 @@ def system_from(overrides=None, base=None):
     Parameters
     ----------
     overrides : dict, optional
-        Values by key of :data:`FILE_KEYS`: the fields of :class:`Params`, the force as
-        ``f0`` (m/s^2) or ``f0_g`` (a multiple of g). Empty or None: ``base`` itself.
+        Values by key of :data:`~bva_lib.system.params.FILE_KEYS`: the fields of
+        :class:`Params`, the force as ``f0`` (m/s^2) or ``f0_g`` (a multiple of g).
+        Empty or None: ``base`` itself.
     base : Params, optional
         The system the overrides apply to; default :data:`PAPER`.
 
