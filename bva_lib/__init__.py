@@ -19,20 +19,24 @@ from .studies.linear import (
 from .studies.optimal import TuningResult, tune
 from .studies.response import FrequencyResponse, continuation, frequency_response
 from .studies.sliding import (
+    SlidingPeakSweep,
     SlidingSimulation,
     SlidingSteadyState,
     simulate_sliding,
+    sliding_peak_sweep,
     steady_state_sliding,
 )
 from .studies.steady import (
     Simulation,
     SteadyState,
     SteadyStateSweep,
+    detachment_threshold,
     simulate,
     steady_state,
     steady_state_sweep,
 )
 from .studies.tuning import (
+    equal_height_curve,
     equal_height_n_eta,
     equal_height_rbar,
     fixed_point_frequencies,
@@ -78,8 +82,12 @@ __all__ = [
     "SlidingSteadyState",
     "simulate_sliding",
     "steady_state_sliding",
+    "SlidingPeakSweep",
+    "sliding_peak_sweep",
+    "detachment_threshold",
     "fixed_point_frequencies",
     "fixed_point_heights",
     "equal_height_rbar",
     "equal_height_n_eta",
+    "equal_height_curve",
 ]

@@ -7,8 +7,9 @@ size, fonts, grid and colours, labelled axes with units and a legend.
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
+import numpy as np
 
-__all__ = ["COLORS", "BOOK_STYLE", "use_book_style", "new_figure", "mark_point"]
+__all__ = ["COLORS", "BOOK_STYLE", "use_book_style", "new_figure", "mark_point", "shade_intervals"]
 
 COLORS = {
     "absorber": "#1f5fa8",  # with the ball absorber
@@ -59,3 +60,24 @@ def new_figure(xlabel, ylabel, title=None, **subplot_kw):
 def mark_point(ax, x, y, label, color=COLORS["paper"], marker="o", **kwargs):
     """Mark one point (a paper value, a crossing, a maximum) with a labelled marker."""
     ax.plot([x], [y], linestyle="none", marker=marker, color=color, label=label, **kwargs)
+
+
+def shade_intervals(ax, t, mask, label, color=COLORS["bare"], alpha=0.15):
+    """Shade the stretches of ``t`` where ``mask`` holds (slip phases, say), one legend entry.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    t : ndarray
+        Sample times (or any abscissa), in the axis' unit.
+    mask : ndarray of bool
+        Where to shade, per sample.
+    label : str
+        Legend text, given to the first shaded stretch only.
+    """
+    mask = np.asarray(mask, dtype=bool)
+    edges = np.flatnonzero(np.diff(mask.astype(int))) + 1
+    for idx in np.split(np.arange(len(t)), edges):
+        if mask[idx[0]]:
+            ax.axvspan(t[idx[0]], t[idx[-1]], color=color, alpha=alpha, lw=0, label=label)
+            label = None

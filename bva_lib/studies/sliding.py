@@ -54,6 +54,8 @@ __all__ = [
     "steady_state_sliding",
     "sliding_energy",
     "sliding_power",
+    "sliding_peak_sweep",
+    "SlidingPeakSweep",
 ]
 
 STICK = 0  # modes: 0 stick, +1 slipping forward (v > 0), -1 slipping backward (v < 0)

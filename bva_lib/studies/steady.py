@@ -12,6 +12,7 @@ integration events: when one is reached the integration stops there and the
 result says which and when, instead of returning numbers outside the model.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -32,6 +33,7 @@ __all__ = [
     "steady_state",
     "steady_state_sweep",
     "domain_events",
+    "detachment_threshold",
 ]
 
 EQUATOR, DETACHED, SOLVER_FAILED = "equator", "detached", "solver_failed"
@@ -550,3 +552,41 @@ def steady_state_sweep(params, omega, *, progress=False, **options):
         converged=column("converged", bool),
         periods=column("periods", int),
     )
+
+
+def detachment_threshold(params, omega, high_g, *, xtol=1e-4, **options):
+    """The force level (in g) above which the ball detaches on the way from rest at ``omega``.
+
+    Bisection on the force between the system's own ``f0 / g`` and ``high_g``, each trial
+    a :func:`steady_state` from rest.
+
+    Parameters
+    ----------
+    params : Params
+    omega : float
+        Forcing frequency, rad/s.
+    high_g : float
+        An upper force level, as a multiple of g, at which the ball should detach.
+    xtol : float
+        Bisection tolerance, in g.
+    **options
+        Passed to :func:`steady_state`.
+
+    Returns
+    -------
+    float
+        The threshold in g; NaN when the ball already detaches at the system's force,
+        or still does not at ``high_g`` (no threshold in between).
+    """
+    from scipy.optimize import bisect
+
+    low = params.f0 / params.g
+    high_g = validation.real("high_g", high_g, low=low, low_open=True)
+
+    def detaches(force_g):
+        forced = dataclasses.replace(params, f0=force_g * params.g)
+        return steady_state(forced, omega, **options).detached
+
+    if detaches(low) or not detaches(high_g):
+        return math.nan
+    return float(bisect(lambda s: 0.5 - detaches(s), low, high_g, xtol=xtol))

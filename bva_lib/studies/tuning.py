@@ -20,6 +20,7 @@ __all__ = [
     "fixed_point_heights",
     "equal_height_rbar",
     "equal_height_n_eta",
+    "equal_height_curve",
 ]
 
 
@@ -143,3 +144,32 @@ def equal_height_n_eta(params, rbar=None):
         lambda n_eta: np.subtract(*fixed_point_heights(base, "n_eta", n_eta)[0]), grid
     )
     return np.array(roots, dtype=float)
+
+
+def equal_height_curve(params, rbar):
+    """The paper's equal-height settings as a curve: for each ``rbar``, its n_eta and height.
+
+    At each ``rbar`` the lower-amplitude crossing of :func:`equal_height_n_eta` (the one
+    the paper chooses) and the common height there; rbar values without a crossing are
+    left out.
+
+    Parameters
+    ----------
+    params : Params
+    rbar : array_like
+        Values of R - r, m.
+
+    Returns
+    -------
+    ndarray, shape (k, 3)
+        Rows ``(rbar (m), n_eta (1/s), height A(omega1) = A(omega2) (m))``; k may be 0.
+    """
+    rows = []
+    for r in np.atleast_1d(np.asarray(rbar, dtype=float)):
+        roots = equal_height_n_eta(params, rbar=float(r))
+        if len(roots):
+            at_r = dataclasses.replace(params, rbar=float(r))
+            heights = fixed_point_heights(at_r, "n_eta", roots)
+            k = int(np.argmin(heights[:, 0]))
+            rows.append((float(r), float(roots[k]), float(heights[k, 0])))
+    return np.array(rows, dtype=float).reshape(-1, 3)
