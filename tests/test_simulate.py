@@ -8,6 +8,7 @@ import pytest
 from reference import OTHER, brute_force
 from scipy.integrate import cumulative_simpson, solve_ivp
 
+import bva_lib
 from bva_lib import (
     PAPER,
     Params,
@@ -258,3 +259,16 @@ def test_bad_samples_per_period(value):
 def test_no_friction_number_outside_the_cavity():
     assert math.isnan(required_friction(PAPER, 2.0, 0.0, 0.1))
     assert math.isnan(required_friction(PAPER, -3.0, 0.1, 0.0))
+
+
+@pytest.mark.slow
+def test_detachment_threshold_separates_contact_from_detachment():
+    omega = bva_lib.fixed_point_frequencies(PAPER)[1]
+    threshold = bva_lib.detachment_threshold(PAPER, omega, 0.1, xtol=1e-3)
+    assert 0.03 < threshold < 0.1
+    below = dataclasses.replace(PAPER, f0=(threshold - 2e-3) * PAPER.g)
+    above = dataclasses.replace(PAPER, f0=(threshold + 2e-3) * PAPER.g)
+    assert not steady_state(below, omega).detached
+    assert steady_state(above, omega).detached
+    # no threshold below the system's own force when it already holds at the upper level
+    assert math.isnan(bva_lib.detachment_threshold(PAPER, 1.0, 0.031))

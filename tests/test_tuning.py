@@ -3,6 +3,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+import bva_lib
 from bva_lib import (
     PAPER,
     Params,
@@ -87,3 +88,17 @@ def test_tuning_needs_an_absorber():
         equal_height_rbar(dataclasses.replace(PAPER, nu=0.0))
     with pytest.raises(ValueError, match="nu must be > 0"):
         equal_height_n_eta(dataclasses.replace(PAPER, nu=0.0))
+
+
+def test_equal_height_curve_rows_have_equal_heights():
+    rbar = bva_lib.equal_height_rbar(PAPER, n_eta=0.18)
+    curve = bva_lib.equal_height_curve(PAPER, [0.97 * rbar, rbar, 1.03 * rbar])
+    assert curve.shape[1] == 3 and len(curve) >= 2
+    for r, n_eta, height in curve:
+        at = dataclasses.replace(PAPER, rbar=r, n_eta=n_eta)
+        a1, a2 = bva_lib.linear_amplitude(at, np.array(bva_lib.fixed_point_frequencies(at)))
+        assert a1 == pytest.approx(a2, rel=1e-9) and a1 == pytest.approx(height, rel=1e-12)
+    # at the rbar found with n_eta = 0.18 held, the curve returns that n_eta
+    row = curve[np.argmin(abs(curve[:, 0] - rbar))]
+    assert row[1] == pytest.approx(0.18, rel=1e-6)
+    assert bva_lib.equal_height_curve(PAPER, [1e-3]).shape == (0, 3)
