@@ -35,6 +35,7 @@ from .studies.steady import (
     steady_state,
     steady_state_sweep,
 )
+from .studies.structure import Structure, load_structure, structure_from
 from .studies.tuning import (
     equal_height_curve,
     equal_height_n_eta,
@@ -52,6 +53,9 @@ __all__ = [
     "Params",
     "system_from",
     "is_paper",
+    "Structure",
+    "structure_from",
+    "load_structure",
     "LinearPeak",
     "afc_terms",
     "linear_amplitude",

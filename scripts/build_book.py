@@ -18,11 +18,13 @@ Usage::
     python scripts/build_book.py --params my_tower.yaml
         # the whole book for another system: _build/params/my_tower/{executed,html}
 
-A parameter file (YAML) gives the system: omega0, nu, n_x, f0 (m/s^2) or f0_g
-(multiple of g), rbar, n_eta, g; missing keys keep the paper's values. It is
-checked before any notebook runs. Every notebook with a ``system`` parameter then
-receives the file's values as ``system``, a dict of overrides of the paper's
-system (``bva_lib.system_from(system)``); nothing else is passed. The notebooks
+A structure file (YAML) gives the structure and its load: omega0, nu, n_x, and
+f0 (m/s^2) or f0_g (multiple of g), optionally g; and either the absorber (rbar
+and n_eta) or ``tuning``, the method that tunes it for this structure (default
+minimax; see ``bva_lib.load_structure``). The paper's values are never a default
+for another structure. The file is checked, ranges included, before any notebook
+runs. Every notebook with a ``system`` parameter then receives the file's values
+as ``system`` (``bva_lib.structure_from(system)``); nothing else is passed. The notebooks
 express their frequency windows, forcing frequencies and force levels relative
 to the system, so they follow it by themselves.
 """
@@ -216,10 +218,9 @@ def build_for_parameters(path, target=None):
     (default ``_build/params/<file stem>``). Returns the site's index page. The default
     book is not touched.
     """
-    from bva_lib.system.params import load_params, read_params_file
+    from bva_lib.studies.structure import load_structure
 
-    load_params(path)  # checks the whole system: raises ValueError before any notebook runs
-    system = read_params_file(path)  # the overrides, as the file gives them
+    system, _ = load_structure(path)  # raises ValueError before any notebook runs
     target = Path(target) if target else ROOT / "_build" / "params" / Path(path).stem
     target.mkdir(parents=True, exist_ok=True)
     staging_source = Path(tempfile.mkdtemp(prefix=".source-", dir=target))

@@ -139,7 +139,7 @@ def test_notebook_takes_its_system_as_overrides_of_the_paper(name):
     (parameters,) = [c for c in cells if "parameters" in c["metadata"].get("tags", [])]
     assert re.search(r"^system = \{\}", "".join(parameters["source"]), flags=re.M)
     code = "\n".join(code_source(name))
-    assert "bva_lib.system_from(system)" in code
+    assert "bva_lib.structure_from(system)" in code
     # the paper's values are written once, in the library: no notebook rebuilds the system
     # or decides by itself whether it is the paper's
     for retyped in ("Params(", "== bva_lib.PAPER", "PAPER ==", "omega == 1.36", "9.81"):

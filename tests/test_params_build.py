@@ -22,14 +22,21 @@ def default_book_state():
 
 BEFORE = default_book_state()  # taken at collection, before any parameter build
 
+STRUCTURE = "nu: 0.04\nn_x: 0.02\nf0_g: 0.02\n"  # a structure, to which a test adds omega0
+
 
 @pytest.mark.parametrize(
     ("text", "message"),
     [
         ("omega0: 2.0\nheight: 300\n", "unknown key 'height'"),
-        ("omega0: -2.0\n", "Params.omega0"),
+        (f"{STRUCTURE}omega0: -2.0\n", "Params.omega0"),
         ("- 1\n- 2\n", "expected a YAML mapping"),
         ("f0: 0.1\nf0_g: 0.01\n", "not both"),
+        ("omega0: 2.0\nnu: 0.04\nf0_g: 0.02\n", "must give n_x"),
+        (f"{STRUCTURE}omega0: 1.0e9\n", "outside the range of a real structure"),
+        (f"{STRUCTURE}omega0: 2.0\nrbar: 0.0001\nn_eta: 0.2\n", "range of a real structure"),
+        (f"{STRUCTURE}omega0: 2.0\nrbar: 1.9\n", "give both rbar and n_eta"),
+        (f"{STRUCTURE}omega0: 2.0\ntuning: best\n", "tuning must be one of"),
     ],
 )
 def test_bad_parameter_file_stops_before_any_notebook(tmp_path, text, message):
@@ -74,7 +81,7 @@ def test_the_default_book_is_untouched_by_a_parameter_build(mast_site):
 
 
 def test_every_system_notebook_receives_only_the_file_s_system(mast_site):
-    from bva_lib.system.params import read_params_file
+    from bva_lib.studies.structure import load_structure
 
     for path in sorted((mast_site.parent / "executed").glob("*.ipynb")):
         cells = json.loads(path.read_text())["cells"]
@@ -86,7 +93,7 @@ def test_every_system_notebook_receives_only_the_file_s_system(mast_site):
         tree = ast.parse("".join(cell["source"]))
         names = [target.id for node in tree.body for target in node.targets]
         assert names == ["system"], (path.stem, names)
-        assert ast.literal_eval(tree.body[0].value) == read_params_file(MAST), path.stem
+        assert ast.literal_eval(tree.body[0].value) == load_structure(MAST)[0], path.stem
 
 
 def test_the_notebooks_derive_the_forcing_frequency_from_the_system(mast_site):

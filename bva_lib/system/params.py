@@ -213,13 +213,15 @@ def _file_value(path, key, value):
         raise ValueError(f"{path}: {key} must be a number, got {value!r}") from None
 
 
-def read_params_file(path):
+def read_params_file(path, extra_keys=()):
     """Read the system fields from a YAML mapping.
 
     Parameters
     ----------
     path : str or path-like
         A YAML file holding a mapping with keys among :data:`FILE_KEYS`.
+    extra_keys : sequence of str
+        Further keys allowed, whose values are kept as they are (``tuning``, say).
 
     Returns
     -------
@@ -243,12 +245,16 @@ def read_params_file(path):
         raise ValueError(f"{path}: invalid YAML: {exc}") from None
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a YAML mapping of parameters, got {_describe(data)}")
+    allowed = FILE_KEYS + tuple(extra_keys)
     for key in data:
-        if key not in FILE_KEYS:
-            raise ValueError(f"{path}: unknown key {key!r} (allowed: {', '.join(FILE_KEYS)})")
+        if key not in allowed:
+            raise ValueError(f"{path}: unknown key {key!r} (allowed: {', '.join(allowed)})")
     if all(key in data for key in FORCE_KEYS):
         raise ValueError(f"{path}: give f0 or f0_g, not both")
-    return {key: _file_value(path, key, value) for key, value in data.items()}
+    return {
+        key: value if key in extra_keys else _file_value(path, key, value)
+        for key, value in data.items()
+    }
 
 
 def force_from_g(f0_g, g):
