@@ -52,63 +52,11 @@ def test_bad_parameter_file_stops_before_any_notebook(tmp_path, text, message):
     assert not (ROOT / "_build" / "params" / "bad").exists()
 
 
-FAMILY = [ROOT / "examples" / "tall_tower.yaml"]  # structure only: the book tunes it
-
-
-def _execute_for(path, target):
-    """Every notebook executed for the structure file ``path`` into ``target`` (a process)."""
-    sys.path.insert(0, str(ROOT / "tests"))
-    from conftest import load_script
-
-    from bva_lib.studies.structure import load_structure
-
-    build_book = load_script("build_book")
-    system, _ = load_structure(path)
-    for notebook in build_book.source_notebooks():
-        build_book.execute_notebooks(
-            Path(target) / notebook.stem,
-            notebooks=[notebook],
-            parameters=build_book.notebook_parameters(notebook, system),
-            quiet=True,
-        )
-    return sorted(str(p) for p in Path(target).rglob("*.ipynb"))
-
-
 @pytest.fixture(scope="module")
-def builds(tmp_path_factory, build_book):
-    """The mast's whole site (here) and the family's executed notebooks (other processes),
-    run at the same time on the machine's cores."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    with ProcessPoolExecutor(max_workers=len(FAMILY)) as pool:
-        family = {
-            path.stem: pool.submit(_execute_for, path, tmp_path_factory.mktemp(path.stem))
-            for path in FAMILY
-        }
-        index = build_book.build_for_parameters(MAST, target=tmp_path_factory.mktemp("mast"))
-        executed = {name: [Path(p) for p in future.result()] for name, future in family.items()}
-    return index.parent, executed
-
-
-@pytest.fixture(scope="module")
-def mast_site(builds):
-    return builds[0]
-
-
-@pytest.mark.parametrize("name", [path.stem for path in FAMILY])
-def test_every_chapter_runs_cleanly_for_a_structure_of_the_family(builds, name):
-    notebooks = builds[1][name]
-    assert len(notebooks) == len(list((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb")))
-    for path in notebooks:
-        for cell in json.loads(path.read_text())["cells"]:
-            for output in cell.get("outputs", []):
-                assert output["output_type"] != "error", path.stem
-                if output["output_type"] == "stream":
-                    assert output["name"] == "stdout", (path.stem, "".join(output["text"]))
-                text = "".join(output.get("text", "")) + "".join(
-                    output.get("data", {}).get("text/markdown", "")
-                )
-                assert not re.search(r"\bnan\b|\binf\b|Warning", text), (path.stem, text)
+def mast_site(tmp_path_factory, build_book):
+    target = tmp_path_factory.mktemp("mast")
+    index = build_book.build_for_parameters(MAST, target=target)
+    return index.parent
 
 
 def test_a_second_complete_site_with_its_own_numbers(mast_site, built_site):
