@@ -2,10 +2,11 @@
 
 A structure file (or the ``system`` parameter of a notebook) describes the carrier and
 its load; the absorber is either given (``rbar`` and ``n_eta``) or tuned for that
-structure by a stated method (``tuning``, default :data:`~bva_lib.studies.structure.DEFAULT_TUNING`). The paper's
-values are the defaults of the paper's book only: a structure file must give the
-structure itself (``omega0``, ``nu``, ``n_x`` and the force), and every value must lie
-in the range a real structure and absorber can have (:data:`~bva_lib.studies.structure.STRUCTURE_RANGES`), so that
+structure by a stated method (``tuning``, default
+:data:`~bva_lib.studies.structure.DEFAULT_TUNING`). The paper's values are the defaults
+of the paper's book only: a structure file must give the structure itself (``omega0``,
+``nu``, ``n_x`` and the force), and every value must lie in the range a real structure
+and absorber can have (:data:`~bva_lib.studies.structure.STRUCTURE_RANGES`), so that
 nonsense is refused with the allowed range before any notebook runs.
 """
 
@@ -138,7 +139,8 @@ def structure_from(system=None, base=None):
     ------
     ValueError
         For an unknown key, an unknown method, both a tuning and an absorber, or a value
-        outside :data:`~bva_lib.studies.structure.STRUCTURE_RANGES` (the message names it and the range).
+        outside :data:`~bva_lib.studies.structure.STRUCTURE_RANGES` (the message names
+        it and the range).
     """
     values = dict(system or {})
     method = values.pop("tuning", None)
@@ -187,7 +189,8 @@ def load_structure(path):
 
     The file must give ``omega0``, ``nu``, ``n_x`` and the force (``f0`` in m/s^2 or
     ``f0_g``); it may give ``g``, and either the absorber (``rbar`` and ``n_eta``, both)
-    or ``tuning`` (a method of :func:`bva_lib.tune`; default :data:`~bva_lib.studies.structure.DEFAULT_TUNING`).
+    or ``tuning`` (a method of :func:`bva_lib.tune`; default
+    :data:`~bva_lib.studies.structure.DEFAULT_TUNING`).
 
     Returns
     -------
