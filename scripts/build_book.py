@@ -211,12 +211,121 @@ def notebook_parameters(notebook, system):
     return {"system": dict(system)}
 
 
-def build_for_parameters(path, target=None):
+# The page that replaces the paper's results page in a book for another system: this
+# system's main numbers, each glued from the chapter that computes it (label, chapter,
+# glued name, format, unit). A number a chapter did not find is left out, with its words.
+SYSTEM_RESULTS = [
+    ("fixed frequency $\\omega_1$", "03_optimum_tuning", "omega1", ".6f", "rad/s"),
+    ("fixed frequency $\\omega_2$", "03_optimum_tuning", "omega2", ".6f", "rad/s"),
+    ("linear AFC maximum without absorber", "02_linear_afc", "peak_bare", ".5g", "m"),
+    ("linear AFC maximum with this absorber", "02_linear_afc", "peak_tuned", ".5g", "m"),
+    ("reduction of the resonant amplitude, linear model", "02_linear_afc", "reduction", ".4g", ""),
+    ("equal-height $\\bar R$ of the paper's first step", "03_optimum_tuning", "rbar_opt", ".5g",
+     "m"),
+    ("equal-height $n_\\eta$ of the paper's second step", "03_optimum_tuning", "n_eta_opt",
+     ".5g", "1/s"),
+    ("largest friction ratio for rolling in the band, nonlinear model",
+     "05_friction_frequency", "mu_band_max", ".4g", ""),
+    ("forcing frequency of that largest ratio", "05_friction_frequency", "omega_at_mu_max",
+     ".4g", "rad/s"),
+    ("carrier's peak, nonlinear model at the system's force", "07_nonlinear_afc",
+     "nonlinear_peak_tuned", ".4g", "m"),
+    ("reduction of the resonant amplitude, nonlinear model", "07_nonlinear_afc",
+     "nonlinear_reduction", ".4g", ""),
+    ("smallest normal reaction $R/(m g)$ in the steady state at $\\omega_2$ (Fig. 8's "
+     "quantity)", "06_contact_reaction", "normal_min", ".4g", ""),
+    ("force above which the ball leaves the model's domain from rest at $\\omega_2$",
+     "06_contact_reaction", "threshold_g", ".3g", "g"),
+]  # fmt: skip
+
+
+def _glued_values(notebook):
+    """The values glued in an executed notebook, by name (text/plain, evaluated)."""
+    import ast
+
+    values = {}
+    for cell in json.loads(Path(notebook).read_text())["cells"]:
+        for output in cell.get("outputs", []):
+            scrap = output.get("metadata", {}).get("scrapbook")
+            if scrap:
+                text = output["data"][scrap["mime_prefix"] + "text/plain"]
+                try:
+                    values[scrap["name"]] = ast.literal_eval(text)
+                except (ValueError, SyntaxError):
+                    values[scrap["name"]] = text
+    return values
+
+
+def system_results_page(executed, path):
+    """The results page of a book for the system of the structure file ``path``.
+
+    The paper's results page compares the paper's numbers with the paper's system; for
+    another system that comparison means nothing, so this page lists the system's own
+    main numbers instead, each pasted (glued) from the executed chapter that computes it.
+    A number that is not a finite float in this build (a method without a solution), or
+    whose chapter is not in ``executed``, is left out of the table.
+    """
+    import math
+
+    values = {}
+    rows = []
+    for label, chapter, name, spec, unit in SYSTEM_RESULTS:
+        if chapter not in values:
+            notebook = Path(executed) / f"{chapter}.ipynb"
+            values[chapter] = _glued_values(notebook) if notebook.exists() else {}
+        value = values[chapter].get(name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            continue
+        if not math.isfinite(value):
+            continue
+        number = f"{{glue:text}}`executed/{chapter}.ipynb::{name}:{spec}` {unit}".rstrip()
+        rows.append(
+            f"| {label} | {number} | {{doc}}`ch. {int(chapter[:2])} <executed/{chapter}>` |"
+        )
+    setting = "{glue:text}`executed/02_linear_afc.ipynb::absorber_setting:s`"
+    return "\n".join([
+        "# This system's results",
+        "",
+        f"This book was built for the structure in `{Path(path).name}`. {setting}",
+        "",
+        "The paper's numbers refer to the paper's own system, so this book does not set them "
+        "beside its own; the book built without a parameter file compares them. The main "
+        "numbers for this system, each pasted from the chapter that computes it in this "
+        "build:",
+        "",
+        "| quantity | this system | chapter |",
+        "|---|---:|---|",
+        *rows,
+        "",
+        "A number a chapter could not find for this system (one of the paper's methods "
+        "without a solution, or the ball leaving the model's domain) is not in the table; "
+        "the chapter says why.",
+        "",
+    ])  # fmt: skip
+
+
+def _mark_intro(source, path):
+    """Say at the top of the copied introduction which structure the book was built for."""
+    intro = Path(source) / "intro.md"
+    title, _, rest = intro.read_text().partition("\n")
+    note = (
+        "\n\n```{note}\nThis site was built for the structure in "
+        f"`{Path(path).name}` (`make book PARAMS=...`), not for the paper's system. "
+        "{glue:text}`executed/02_linear_afc.ipynb::absorber_setting:s`\n```\n"
+    )
+    paper_line = "- {doc}`results`: every number the paper prints beside ours, in one table."
+    rest = rest.replace(paper_line, "- {doc}`results`: this system's main numbers in one table.")
+    intro.write_text(title + note + rest)
+
+
+def build_for_parameters(path, target=None, chapter_parameters=None):
     """Execute every notebook for the system in the YAML file ``path`` and build its own site.
 
     The executed notebooks go to ``target/executed`` and the site to ``target/html``
     (default ``_build/params/<file stem>``). Returns the site's index page. The default
-    book is not touched.
+    book is not touched. ``chapter_parameters`` (by notebook stem) adds parameters of a
+    chapter's own, such as a smaller budget for its searches (the tests use it; ``make
+    book PARAMS=...`` passes the system only).
     """
     from bva_lib.studies.structure import load_structure
 
@@ -235,7 +344,8 @@ def build_for_parameters(path, target=None):
                 execute_notebooks(
                     staging / notebook.stem,
                     notebooks=[notebook],
-                    parameters=notebook_parameters(notebook, system),
+                    parameters=notebook_parameters(notebook, system)
+                    | (chapter_parameters or {}).get(notebook.stem, {}),
                 )
             if executed.exists():
                 shutil.rmtree(executed)
@@ -246,6 +356,8 @@ def build_for_parameters(path, target=None):
         finally:
             shutil.rmtree(staging, ignore_errors=True)
         shutil.copytree(executed, source / "executed")
+        (source / "results.md").write_text(system_results_page(source / "executed", path))
+        _mark_intro(source, path)
         return build_site(source, target / "html")
     finally:
         shutil.rmtree(staging_source, ignore_errors=True)

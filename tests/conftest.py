@@ -49,3 +49,25 @@ def built_site(tmp_path_factory, build_book, executed_notebooks):
     shutil.copytree(next(iter(executed_notebooks.values())).parent, source / "executed")
     index = build_book.build_site(source, tmp_path_factory.mktemp("site") / "html")
     return index.parent
+
+
+def pytest_collection_finish(session):
+    """Start the books for other systems in the background once their tests are collected.
+
+    See ``other_books``: they then run while the paper's book is executed.
+    """
+    if session.config.option.collectonly:
+        return
+    import other_books
+
+    files = {item.path.name for item in session.items}
+    other_books.start(
+        site=bool(files & {"test_params_build.py", "test_family_books.py"}),
+        family="test_family_books.py" in files,
+    )
+
+
+def pytest_sessionfinish(session):
+    import other_books
+
+    other_books.stop()

@@ -143,15 +143,34 @@ def test_design_density_and_table(capsys):
     assert "ball_mass           10000         kg" in table
 
 
-def test_yaml_file_changes_the_system(capsys, tmp_path):
-    default = run_json(capsys, "tune")["results"][0]
-    document = run_json(capsys, "tune", "--params", write(tmp_path, "nu: 0.1\n"))
-    assert document["params"] == PAPER.as_dict() | {"nu": 0.1}
-    assert document["results"][0]["rbar"] > default["rbar"] + 0.1
+TOWER = "omega0: 0.85\nnu: 0.03\nn_x: 0.012\nf0_g: 0.012\n"
 
 
-def test_options_override_yaml(capsys, tmp_path):
-    path = write(tmp_path, "nu: 0.1\nf0_g: 0.05\nn_x: 2.5e-2\n")
+def test_a_structure_file_gets_its_absorber_tuned_as_in_the_book(capsys, tmp_path):
+    """The file make book PARAMS=... reads: only the structure, the absorber tuned for it."""
+    from bva_lib.studies.structure import load_structure
+
+    path = write(tmp_path, TOWER)
+    document = run_json(capsys, "tune", "--method", "den_hartog", "--params", path)
+    book = load_structure(path)[1].params
+    assert document["params"] == book.as_dict()
+    assert document["params"]["rbar"] > 2 * PAPER.rbar  # a slow tower needs a large cavity
+    assert document["params"]["omega0"] == 0.85 and document["params"]["n_x"] == 0.012
+    chosen = write(tmp_path, TOWER + "tuning: den_hartog\n", name="chosen.yaml")
+    tuned = run_json(capsys, "tune", "--method", "den_hartog", "--params", chosen)["params"]
+    assert tuned["rbar"] == pytest.approx(document["results"][0]["rbar"], rel=1e-12)
+    assert tuned["n_eta"] == pytest.approx(document["results"][0]["n_eta"], rel=1e-12)
+
+
+def test_a_given_absorber_is_kept(capsys, tmp_path):
+    path = write(tmp_path, TOWER + "rbar: 9.9\nn_eta: 0.09\n")
+    params = run_json(capsys, "tune", "--method", "den_hartog", "--params", path)["params"]
+    assert params["rbar"] == 9.9 and params["n_eta"] == 0.09
+
+
+def test_options_override_the_file(capsys, tmp_path):
+    given = "omega0: 1.3\nnu: 0.1\nn_x: 0.025\nf0_g: 0.05\nrbar: 4.559\nn_eta: 0.18\n"
+    path = write(tmp_path, given)
     from_file = run_json(capsys, "design", "--mass", "1e3", "--params", path)["params"]
     assert from_file["nu"] == 0.1 and from_file["n_x"] == 0.025
     assert from_file["f0"] == pytest.approx(0.05 * 9.81)
@@ -168,10 +187,10 @@ def test_options_override_yaml(capsys, tmp_path):
     [
         (["tune", "--nu", "-1"], None, "nu"),
         (["simulate", "--omega", "0", "--t-end", "20"], None, "--omega"),
-        (["tune", "--params", "{file}"], "nu: 0.1\ncolour: red\n", "'colour'"),
+        (["tune", "--params", "{file}"], TOWER + "colour: red\n", "'colour'"),
         (["tune", "--params", "{file}"], "- nu\n- 0.1\n", "mapping"),
         (["tune", "--params", "{file}"], "nu: [0.1\n", "invalid YAML"),
-        (["tune", "--params", "{file}"], "nu: fifty\n", "nu"),
+        (["tune", "--params", "{file}"], TOWER.replace("nu: 0.03", "nu: fifty"), "nu"),
         (["tune", "--params", "{missing}"], None, "missing.yaml"),
         (["tune", "--f0", "1", "--f0-g", "0.1"], None, "--f0"),
         (["tune", "--method", "best"], None, "--method"),
@@ -191,10 +210,14 @@ def test_options_override_yaml(capsys, tmp_path):
         (["tune", "--f0-g", "-1"], None, "f0_g >= 0"),
         (
             ["tune", "--params", "{file}"],
-            "rbar: -1\n",
+            TOWER + "rbar: -1\nn_eta: 0.09\n",
             "system.yaml: Params.rbar = -1.0 is out of range",
         ),
-        (["tune", "--params", "{file}"], "f0: 1\nf0_g: 0.1\n", "f0 or f0_g, not both"),
+        (["tune", "--params", "{file}"], TOWER + "f0: 1\n", "f0 or f0_g, not both"),
+        (["tune", "--params", "{file}"], "nu: 0.1\n", "must give omega0, n_x, f0 or f0_g"),
+        (["tune", "--params", "{file}"], TOWER + "rbar: 9.9\n", "give both rbar and n_eta"),
+        (["tune", "--params", "{file}"], TOWER + "tuning: best\n", "tuning"),
+        (["tune", "--params", "{file}"], TOWER.replace("0.85", "1e9"), "omega0"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, yaml_text, named):
@@ -205,13 +228,13 @@ def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, yaml_text, name
 
 
 def test_options_change_the_files_system(capsys, tmp_path):
-    # the file is a whole system (its force in g converted with its own g); --g changes g only
-    path = write(tmp_path, "f0_g: 0.05\ng: 10\n")
+    # the file's force in g is converted with its own g; --g changes g only
+    path = write(tmp_path, TOWER.replace("f0_g: 0.012", "f0_g: 0.05") + "g: 9.78\n")
     params = run_json(capsys, "tune", "--method", "den_hartog", "--params", path)["params"]
-    assert params["g"] == 10 and params["f0"] == pytest.approx(0.5)
+    assert params["g"] == 9.78 and params["f0"] == pytest.approx(0.05 * 9.78)
     argv = ("tune", "--method", "den_hartog", "--params", path, "--g", "9.81")
     params = run_json(capsys, *argv)["params"]
-    assert params["g"] == 9.81 and params["f0"] == pytest.approx(0.5)
+    assert params["g"] == 9.81 and params["f0"] == pytest.approx(0.05 * 9.78)
     params = run_json(capsys, *argv, "--f0-g", "0.05")["params"]
     assert params["f0"] == pytest.approx(0.05 * 9.81)
 

@@ -190,3 +190,114 @@ def test_bad_input_is_refused_with_the_parameter_named(explorer):
         Explorer(n_linear=5)
     with pytest.raises(ValueError, match="n_nonlinear must be an integer >= 5"):
         Explorer(n_nonlinear=20.0)
+
+
+# --------------------------------------------------------------------------------------------
+# Systems of the family: the sliders, the windows and the numbers follow the start system
+
+FAMILY = {
+    "light, slow, lightly damped": {"omega0": 0.3, "nu": 0.005, "n_x": 0.0006, "f0_g": 0.001},
+    "stiff and light": {"omega0": 6.0, "nu": 0.005, "n_x": 0.012, "f0_g": 0.001},
+    "slow and heavy": {"omega0": 0.3, "nu": 0.15, "n_x": 0.015, "f0_g": 0.08},
+}
+
+
+def _family(name):
+    return bva_lib.structure_from(FAMILY[name] | {"tuning": "minimax"}).params
+
+
+@pytest.mark.parametrize("name", FAMILY)
+def test_the_sliders_follow_the_start_system(name):
+    params = _family(name)
+    classical = bva_lib.tune(params, "den_hartog")
+    explorer = Explorer(params, auto_nonlinear=False)
+    scale = {"n_x": 0.01 * params.omega0, "rbar": classical.rbar, "n_eta": classical.n_eta}
+    for field, slider in explorer.sliders.items():
+        start = getattr(params, field)
+        assert slider.min <= start <= slider.max
+        assert (start - slider.min) / slider.step >= 20 - 1e-9  # many steps below the start
+        assert slider.max <= 5 * max(start, scale.get(field, 0.0))  # not absurdly wide
+        shown = format(start, slider.readout_format)
+        assert float(shown) == pytest.approx(start, rel=0.01), (field, shown)  # 2-3 digits
+    assert explorer.sliders["rbar"].min < classical.rbar < explorer.sliders["rbar"].max
+    assert explorer.sliders["n_eta"].max > classical.n_eta
+    assert explorer.sliders["n_x"].max >= 4 * 0.01 * params.omega0  # up to 4 % damping
+
+
+def test_the_papers_sliders_and_windows_are_kept():
+    explorer = Explorer(auto_nonlinear=False)
+    assert [explorer.sliders[n].readout_format for n in SLIDERS] == [
+        s.fmt for s in SLIDERS.values()
+    ]
+    assert _band(bva_lib.PAPER, (0.8, 1.25), spreads=1.5) == _band(bva_lib.PAPER, (0.8, 1.25))
+    assert _band(bva_lib.PAPER, spreads=3.0) == _band(bva_lib.PAPER)
+
+
+@pytest.mark.parametrize("name", FAMILY)
+def test_the_windows_frame_the_resonances(name):
+    params = _family(name)
+    omega1, omega2 = bva_lib.fixed_point_frequencies(params)
+    peaks = [p.omega for p in bva_lib.linear_peaks(params)] + [bva_lib.bare_peak(params).omega]
+    spread = omega2 - omega1
+    for widen, spreads in (((0.8, 1.25), 1.5), ((0.6, 1.45), 3.0)):
+        low, high = _band(params, widen, spreads=spreads)
+        assert low < min(omega1, *peaks) and high > max(omega2, *peaks)
+        assert high - low <= (max(omega2, *peaks) - min(omega1, *peaks)) + 2 * spreads * spread
+
+
+def test_a_light_ball_fills_the_nonlinear_view():
+    params = _family("light, slow, lightly damped")
+    low, high = _band(params, (0.8, 1.25), spreads=1.5)
+    old_low, old_high = _band(params, (0.8, 1.25))
+    omega1, omega2 = bva_lib.fixed_point_frequencies(params)
+    assert (omega2 - omega1) / (high - low) > 0.2 > (omega2 - omega1) / (old_high - old_low)
+
+
+def test_the_linear_view_draws_a_sharp_peak_at_its_top():
+    import bva_lib.faces.widgets as widgets
+
+    params = _family("light, slow, lightly damped")
+    bare = dataclasses.replace(params, nu=0.0)
+    grid = widgets._linear_grid(params, widgets._band(params, spreads=3.0), 600)
+    top = bva_lib.bare_peak(params).amplitude
+    assert np.max(bva_lib.linear_amplitude(bare, grid)) == pytest.approx(top, rel=1e-4)
+
+
+def test_a_lightly_damped_detuned_ball_is_quick_and_says_what_it_skipped():
+    detuned = bva_lib.system_from(
+        {"omega0": 2.0, "nu": 0.05, "n_x": 0.02, "f0_g": 0.03, "rbar": 1.0, "n_eta": 0.05}
+    )
+    started = time.process_time()
+    explorer = Explorer(detuned)
+    assert time.process_time() - started < 20  # settling every doubtful frequency: ~60 s
+    assert "not settled from rest" in explorer.status.value
+    text = " ".join(value for _, value in explorer.summary_rows())
+    assert "nan" not in text and "inf" not in text
+
+
+def test_no_number_that_does_not_exist_is_shown():
+    storm = bva_lib.system_from({"f0_g": 0.25})
+    explorer = Explorer(storm)
+    rows = dict(explorer.summary_rows())
+    assert "leaves the model's domain" in explorer.status.value
+    assert "domain" in rows["largest nonlinear amplitude"]  # part of the band only, or none
+    assert not any(re.search(r"\bnan\b|\binf\b", v) for v in rows.values()), rows
+    explorer.results.update(nonlinear_peak=float("nan"), mu_max=float("nan"))
+    rows = dict(explorer.summary_rows())
+    assert rows["largest nonlinear amplitude"].startswith("none")
+    assert rows["largest μ needed"].startswith("none")
+
+
+def test_a_failed_solver_is_not_reported_as_leaving_the_domain(monkeypatch):
+    import bva_lib.faces.widgets as widgets
+
+    real = widgets.frequency_response
+
+    def failing(params, omega, **options):
+        return real(params, omega, **(options | {"max_iter": 1, "check_from_rest": False}))
+
+    monkeypatch.setattr(widgets, "frequency_response", failing)
+    explorer = Explorer()
+    assert "the solver found no periodic solution" in explorer.status.value.lower()
+    assert "leaves the model's domain" not in explorer.status.value
+    assert explorer.results["nonlinear_valid"] is False

@@ -129,3 +129,32 @@ def test_a_bounded_steady_state_is_finite_or_names_why_not(system):
         assert all(math.isfinite(v) for v in numbers) and state.normal_min > 0
     else:
         assert all(math.isnan(v) for v in numbers)
+
+
+@QUICK
+@given(structures())
+def test_the_chapters_windows_follow_the_system(system):
+    """Frequency bands frame the fixed points and linear peaks; grids resolve the peaks."""
+    from bva_lib.studies.nonlinear_tuning import frequency_grid, peak_widths, resonant_band
+    from bva_lib.studies.steady import decay_time, transient_window
+    from bva_lib.studies.tuning import fixed_point_band
+
+    params = resolve(system)
+    omega1, omega2 = bva_lib.fixed_point_frequencies(params)
+    peaks = [peak.omega for peak in bva_lib.linear_peaks(params)]
+    low, high = resonant_band(params)
+    assert 0 < low < min(omega1, *peaks) and high > max(omega2, *peaks)
+    low_fp, high_fp = fixed_point_band(params, include=peaks)
+    assert 0 < low_fp < min(omega1, *peaks) and high_fp > max(omega2, *peaks)
+    grid = frequency_grid(params, (low, high), 61)
+    assert grid[0] == pytest.approx(low) and grid[-1] == pytest.approx(high)
+    assert np.all(np.diff(grid) > 0) and len(grid) >= 61
+    for omega, width in peak_widths(params):
+        if low < omega < high:  # at least a few points across each half-power width
+            assert np.count_nonzero(np.abs(grid - omega) < width) >= 3, (omega, width)
+    tau = decay_time(params)
+    assert math.isfinite(tau) and tau > 0
+    window = transient_window(params, omega2)
+    period = 2 * math.pi / omega2
+    assert 19 * period <= window.t_end <= 401 * period
+    assert window.message and "nan" not in window.message

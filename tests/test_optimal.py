@@ -142,3 +142,33 @@ def test_every_method_and_bad_input():
         tune(PAPER, "best")
     with pytest.raises(ValueError, match="nu must be > 0"):
         tune(dataclasses.replace(PAPER, nu=0.0), "minimax")
+
+
+LIGHT_BALL = Params(omega0=0.3, nu=0.005, n_x=0.0006, f0=0.00981, rbar=78.5, n_eta=0.015)
+
+
+def test_h2_of_a_light_ball_stops_at_a_stationary_point_without_running_to_the_limit():
+    from bva_lib.studies.optimal import _closed_form, _optimise
+
+    calls = []
+
+    def counted(params):
+        calls.append(1)
+        return mean_square_response(params)
+
+    start = _closed_form(LIGHT_BALL, "den_hartog")
+    rbar, n_eta = _optimise(LIGHT_BALL, counted, [start])
+    assert len(calls) < 1000  # the iteration limit alone is 4000 iterations
+    value = mean_square_response(dataclasses.replace(LIGHT_BALL, rbar=rbar, n_eta=n_eta))
+    for dr, dn in [(1e-3, 0), (-1e-3, 0), (0, 1e-3), (0, -1e-3)]:
+        trial = dataclasses.replace(LIGHT_BALL, rbar=rbar * (1 + dr), n_eta=n_eta * (1 + dn))
+        assert mean_square_response(trial) >= value * (1 - 1e-12)
+
+
+def test_graphical_without_an_equal_height_crossing_says_so():
+    # a light ball, a well damped carrier and a heavily damped absorber: A(omega1) > A(omega2)
+    # for every rbar with this n_eta held
+    no_crossing = Params(omega0=1.1, nu=0.008, n_x=0.05, f0=0.0981, rbar=2.8, n_eta=0.7)
+    with pytest.raises(ValueError, match="no rbar with equal heights"):
+        tune(no_crossing, "graphical")
+    assert tune(no_crossing, "den_hartog").peak > 0  # the other methods still tune it

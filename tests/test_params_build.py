@@ -7,10 +7,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import other_books
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-MAST = ROOT / "examples" / "steel_mast.yaml"
+SITE = other_books.SITE  # the tall tower with the ball radius a user first thinks of
 
 
 def default_book_state():
@@ -53,37 +54,36 @@ def test_bad_parameter_file_stops_before_any_notebook(tmp_path, text, message):
 
 
 @pytest.fixture(scope="module")
-def mast_site(tmp_path_factory, build_book):
-    target = tmp_path_factory.mktemp("mast")
-    index = build_book.build_for_parameters(MAST, target=target)
-    return index.parent
+def site():
+    """The tower's site, built in the background while the paper's book runs (other_books)."""
+    return other_books.result("site")
 
 
-def test_a_second_complete_site_with_its_own_numbers(mast_site, built_site):
+def test_a_second_complete_site_with_its_own_numbers(site, built_site):
     for page in sorted((built_site / "executed").glob("*.html")):
-        mine = mast_site / "executed" / page.name
+        mine = site / "executed" / page.name
         assert mine.is_file(), f"{page.name} missing from the second site"
         figures = re.findall(r"<img|\"ImageModel\"", mine.read_text())  # ImageModel: widgets
         assert figures, f"{page.name} has no figure"
     default = (built_site / "executed" / "02_linear_afc.html").read_text()
-    mast = (mast_site / "executed" / "02_linear_afc.html").read_text()
+    tower = (site / "executed" / "02_linear_afc.html").read_text()
     # the carrier without absorber: f0 / (2 n_x sqrt(omega0^2 - n_x^2))
-    assert "3.774082" in default and "3.774082" not in mast
-    assert "2.452623" in mast  # 0.02 g / (2 * 0.02 * sqrt(4 - 0.0004)) for the mast
+    assert "3.774082" in default and "3.774082" not in tower
+    assert "5.771163" in tower  # 0.012 g / (2 * 0.012 * sqrt(0.85^2 - 0.012^2)) for the tower
     # notebooks that do not depend on the system are the same
-    model = (mast_site / "executed" / "01_model.html").read_text()
+    model = (site / "executed" / "01_model.html").read_text()
     assert "0.7786" in model
 
 
-def test_the_default_book_is_untouched_by_a_parameter_build(mast_site):
-    assert (mast_site / "index.html").is_file()
+def test_the_default_book_is_untouched_by_a_parameter_build(site):
+    assert (site / "index.html").is_file()
     assert default_book_state() == BEFORE
 
 
-def test_every_system_notebook_receives_only_the_file_s_system(mast_site):
+def test_every_system_notebook_receives_the_file_s_system(site):
     from bva_lib.studies.structure import load_structure
 
-    for path in sorted((mast_site.parent / "executed").glob("*.ipynb")):
+    for path in sorted((site.parent / "executed").glob("*.ipynb")):
         cells = json.loads(path.read_text())["cells"]
         injected = [c for c in cells if "injected-parameters" in c["metadata"].get("tags", [])]
         if path.stem == "01_model":  # no system parameter: run as it is
@@ -92,15 +92,33 @@ def test_every_system_notebook_receives_only_the_file_s_system(mast_site):
         (cell,) = injected
         tree = ast.parse("".join(cell["source"]))
         names = [target.id for node in tree.body for target in node.targets]
-        assert names == ["system"], (path.stem, names)
-        assert ast.literal_eval(tree.body[0].value) == load_structure(MAST)[0], path.stem
+        # the system, and the smaller budgets the tests give the costliest searches
+        assert names == ["system", *other_books.LIGHTER.get(path.stem, {})], (path.stem, names)
+        assert ast.literal_eval(tree.body[0].value) == load_structure(SITE)[0], path.stem
 
 
-def test_the_notebooks_derive_the_forcing_frequency_from_the_system(mast_site):
+def test_the_notebooks_derive_the_forcing_frequency_from_the_system(site):
     import bva_lib
     from bva_lib.system.params import load_params
 
-    omega2 = bva_lib.fixed_point_frequencies(load_params(MAST))[1]
+    omega2 = bva_lib.fixed_point_frequencies(load_params(SITE))[1]
     for name in ("04_friction_time", "06_contact_reaction", "11_sliding"):
-        page = (mast_site / "executed" / f"{name}.html").read_text()
+        page = (site / "executed" / f"{name}.html").read_text()
         assert f"omega = {omega2:.7f} rad/s" in page, name
+
+
+def test_the_results_page_gives_the_system_s_own_numbers(site):
+    import html
+
+    def text(name):
+        page = html.unescape(re.sub(r"<[^>]+>", "", (site / name).read_text()))
+        return page.replace("\u2019", "'")
+
+    page = text("results.html")
+    assert "This system's results" in page and "tall_tower_given.yaml" in page
+    assert "5.7712 m" in page  # the tower's bare peak, as in chapter 02
+    assert "rbar = 9.9 m, n_eta = 0.09 1/s" in page  # the file's absorber
+    assert "agrees" not in page and "3.774" not in page  # no comparison with the paper's
+    intro = text("intro.html")
+    assert "This site was built for the structure in tall_tower_given.yaml" in intro
+    assert "this system's main numbers" in intro

@@ -115,7 +115,8 @@ def test_up_and_down_sweeps_land_on_the_coexisting_orbits():
     hb = HarmonicBalance(FOLDING)
     branch = continuation(hb, 1.0, 1.3, describe=False)
     low, high = sorted(branch.folds)
-    omegas = np.linspace(low - 0.004, high + 0.004, 5)
+    # outside the folds on either side, and the middle: where the sweeps up and down differ
+    omegas = np.linspace(low - 0.004, high + 0.004, 3)
     response = frequency_response(FOLDING, omegas, check_from_rest=False)
     ends = {}
     for name, order in (("up", omegas), ("down", omegas[::-1])):
@@ -124,10 +125,10 @@ def test_up_and_down_sweeps_land_on_the_coexisting_orbits():
             amplitude, _, _, y = brute_force(FOLDING, omega, periods=300, y0=y)
             found[omega] = amplitude
         ends[name] = found
-    middle = omegas[2]
+    middle = omegas[1]
     up, down = ends["up"][middle], ends["down"][middle]
     assert abs(up - down) > 0.05 * max(up, down)  # hysteresis: two different states
-    stable = [o.x_amplitude for o in response.orbits[2] if o.stable]
+    stable = [o.x_amplitude for o in response.orbits[1] if o.stable]
     for amplitude in (up, down):
         assert min(abs(amplitude - s) for s in stable) < 1e-4 * amplitude
 

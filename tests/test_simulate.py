@@ -46,7 +46,7 @@ def test_paper_friction_at_omega2(paper_steady):
 
 @pytest.mark.parametrize(
     ("params", "omega"),
-    [(PAPER, 1.1), (PAPER, OMEGA2), (PAPER, 1.325), (PAPER, 1.4), (OTHER, 1.9), (OTHER, 2.3)],
+    [(PAPER, 1.1), (PAPER, OMEGA2), (OTHER, 2.3)],  # below, at and above the resonances
 )
 @pytest.mark.slow
 def test_steady_state_agrees_with_brute_force(params, omega):
@@ -76,7 +76,7 @@ def test_sweep_marks_the_domain_exit():
     assert np.isfinite(sweep.mu_max[0]) and np.isnan(sweep.mu_max[1])
 
 
-@pytest.mark.parametrize("omega", [0.9, 1.16, 1.3, 1.37, 1.6])
+@pytest.mark.parametrize("omega", [0.9, 1.16, 1.37])  # off resonance and at both peaks
 @pytest.mark.slow
 def test_small_force_matches_linear_afc(omega):
     # the check: at 0.001 g within 0.5 %

@@ -3,6 +3,7 @@
 import dataclasses
 
 import pytest
+from conftest import ROOT
 
 import bva_lib
 from bva_lib.studies.structure import (
@@ -13,6 +14,7 @@ from bva_lib.studies.structure import (
     structure_from,
 )
 
+ROOT_EXAMPLES = ROOT / "examples"
 TOWER = {"omega0": 0.85, "nu": 0.03, "n_x": 0.012, "f0_g": 0.012}
 
 
@@ -106,3 +108,10 @@ def test_the_paper_s_system_and_the_family_s_corners_are_accepted():
                     base = {"omega0": omega0, "nu": nu, "n_x": zeta * omega0, "f0_g": force_g}
                     structure_from(base | {"tuning": "den_hartog"})
     assert set(STRUCTURE_RANGES) >= {"omega0", "nu", "damping_ratio", "force_g"}
+
+
+@pytest.mark.parametrize("path", sorted(ROOT_EXAMPLES.rglob("*.yaml")), ids=lambda path: path.stem)
+def test_every_example_file_is_a_structure_the_book_accepts(path):
+    system, structure = load_structure(path)
+    assert {"omega0", "nu", "n_x"} <= set(system) and structure.message
+    check_structure(structure.params)

@@ -102,3 +102,38 @@ def test_equal_height_curve_rows_have_equal_heights():
     row = curve[np.argmin(abs(curve[:, 0] - rbar))]
     assert row[1] == pytest.approx(0.18, rel=1e-6)
     assert bva_lib.equal_height_curve(PAPER, [1e-3]).shape == (0, 3)
+
+
+def test_fixed_point_band_frames_the_fixed_points_and_what_is_included():
+    from bva_lib.studies.tuning import fixed_point_band
+
+    omega1, omega2 = fixed_point_frequencies(PAPER)
+    spacing = omega2 - omega1
+    low, high = fixed_point_band(PAPER, (1.8, 2.2))
+    assert (low, high) == pytest.approx((omega1 - 1.8 * spacing, omega2 + 2.2 * spacing))
+    low, high = fixed_point_band(PAPER, (1.0, 1.0), include=[0.9, 2.0])
+    assert (low, high) == pytest.approx((0.9 - spacing, 2.0 + spacing))
+    heavy = dataclasses.replace(PAPER, nu=0.3)  # a wide margin may not reach 0 rad/s
+    assert fixed_point_band(heavy, (50.0, 0.0))[0] == pytest.approx(
+        0.1 * fixed_point_frequencies(heavy)[0]
+    )
+    with pytest.raises(ValueError, match="margin"):
+        fixed_point_band(PAPER, (-1.0, 1.0))
+    with pytest.raises(ValueError, match="nu must be > 0"):
+        fixed_point_band(dataclasses.replace(PAPER, nu=0.0))
+
+
+@pytest.mark.parametrize("params", [PAPER, *SYSTEMS])
+def test_second_step_at_the_first_steps_rbar_returns_the_held_n_eta(params):
+    # both steps solve A(omega1) = A(omega2): at the rbar found with n_eta held, that n_eta
+    # is a crossing of the second step
+    rbar = equal_height_rbar(params)
+    roots = equal_height_n_eta(params, rbar=rbar)
+    assert np.min(np.abs(roots / params.n_eta - 1)) < 1e-9
+
+
+def test_fixed_point_heights_of_no_values_is_an_empty_table():
+    # what an empty list of crossings gives, so that column indexing still works
+    heights = bva_lib.fixed_point_heights(PAPER, "n_eta", [])
+    assert heights.shape == (0, 2)
+    assert bva_lib.fixed_point_heights(PAPER, "n_eta", [0.18]).shape == (1, 2)

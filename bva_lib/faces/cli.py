@@ -1,8 +1,10 @@
 """The command-line tool ``bva``: tune, simulate, sweep and size a ball absorber.
 
 Every subcommand takes the system's parameters as options (default: the paper's
-system :data:`bva_lib.PAPER`) or from a YAML file given by ``--params``; options on
-the command line override the file. Results are printed as an aligned table, or
+system :data:`bva_lib.PAPER`) or from a structure file given by ``--params``, the same
+file ``make book PARAMS=...`` reads (:func:`bva_lib.studies.structure.load_structure`:
+the structure and its load, and the absorber or a ``tuning`` method); options on the
+command line override the file. Results are printed as an aligned table, or
 with ``--json`` as one JSON document (NaN and infinities become ``null``).
 
 Examples
@@ -31,8 +33,9 @@ from ..studies.design import DENSITIES, DENSITY_UNIT, AbsorberDesign, size_absor
 from ..studies.optimal import METHODS, tune
 from ..studies.response import frequency_response
 from ..studies.steady import simulate, steady_state
+from ..studies.structure import DEFAULT_TUNING, load_structure
 from ..system import validation
-from ..system.params import FILE_KEYS, PAPER, field_info, load_params, system_from, units
+from ..system.params import FILE_KEYS, PAPER, field_info, system_from, units
 
 __all__ = ["main", "build_parser", "system_from_args", "to_json", "UsageError"]
 
@@ -67,8 +70,9 @@ def _system_options():
     group.add_argument(
         "--params",
         metavar="FILE.yaml",
-        help=f"YAML mapping of system fields ({', '.join(FILE_KEYS)}); "
-        "the options below override it",
+        help="YAML structure file as for `make book PARAMS=...`: omega0, nu, n_x and f0 or "
+        "f0_g, optionally g, and rbar and n_eta or `tuning: METHOD` (default "
+        f"{DEFAULT_TUNING}); the options below override it",
     )
     for name in units():
         info = field_info(name)
@@ -166,8 +170,9 @@ def build_parser():
 def system_from_args(args):
     """The :class:`~bva_lib.Params` given by the paper's defaults, ``--params`` and the options.
 
-    The file is read by :func:`~bva_lib.system.params.load_params` (missing keys keep the
-    paper's values), and the options given change that system by
+    The file is read by :func:`~bva_lib.studies.structure.load_structure` (it must give
+    the structure and its load; an absorber it does not give is tuned by its ``tuning``
+    method), and the options given change that system by
     :func:`~bva_lib.system.params.system_from`. A force is converted from a multiple of g
     with the g of its own layer, so ``--g`` alone changes g and keeps f0 in m/s^2.
 
@@ -185,7 +190,7 @@ def system_from_args(args):
     ValueError
         For an unreadable or invalid file or a value out of its range.
     """
-    base = load_params(args.params) if args.params is not None else PAPER
+    base = load_structure(args.params)[1].params if args.params is not None else PAPER
     options = {key: getattr(args, key) for key in FILE_KEYS if getattr(args, key) is not None}
     return system_from(options, base)
 

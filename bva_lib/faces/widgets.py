@@ -11,10 +11,16 @@
   balance) beside the linear one;
 * the friction coefficient mu(omega) needed for pure rolling in those steady states.
 
-The two nonlinear views take from a tenth of a second to a few seconds; while they
-compute, the ``status`` line of :class:`Explorer` says so. The figures are PNG images in
-``ipywidgets.Image`` widgets, so a notebook saved with its widget state shows them
-without a kernel (the static book), and the same code runs in JupyterLab and Voila.
+The sliders' ranges and the views' frequency windows follow the start system (its own
+values, its classical tuning, its fixed points and peaks), so that any structure gets
+usable sliders and framed views. The two nonlinear views take from a tenth of a second
+to a few seconds: the doubtful frequencies are settled by integrating from rest only
+while that fits a budget (otherwise the periodic orbits are shown and the status line
+says so); while they compute, the ``status`` line of :class:`Explorer` says so, and it
+tells the ball leaving the model's domain apart from a solver that failed. The figures
+are PNG images in ``ipywidgets.Image`` widgets, so a notebook saved with its widget state
+shows them without a kernel (the static book), and the same code runs in JupyterLab and
+Voila.
 
 Example
 -------
@@ -36,8 +42,16 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..studies.linear import linear_amplitude, linear_peaks
+from ..studies.nonlinear_tuning import (
+    doubtful_frequencies,
+    frequency_grid,
+    peak_widths,
+    response_notes,
+    settling_periods,
+)
 from ..studies.optimal import METHODS, peak_amplitude, tune
 from ..studies.response import frequency_response
+from ..studies.tuning import fixed_point_frequencies
 from ..system import validation
 from ..system.params import PAPER, G, Params, units
 from .plots import BOOK_STYLE, COLORS
@@ -57,7 +71,10 @@ class Slider(NamedTuple):
     low_factor, high_factor : float
         The range's ends as factors of the start value.
     least_high : float
-        The least upper end (so that a start value of 0 still gets a range).
+        The upper end when the start value is 0 (so that it still gets a range).
+    digits : int
+        Significant digits the readout shows of the start value at least (``fmt`` gives
+        the least number of decimals).
     """
 
     label: str
@@ -65,20 +82,24 @@ class Slider(NamedTuple):
     low_factor: float
     high_factor: float
     least_high: float
+    digits: int = 3
 
 
 SLIDERS = {
-    "nu": Slider("ν = m/M", ".3f", 0.0, 4.0, 0.2),
-    "omega0": Slider("ω₀", ".3f", 0.25, 2.5, 0.0),
-    "n_x": Slider("n_x", ".3f", 0.0, 4.0, 0.2),
-    "f0": Slider("F̄₀ = F₀/M", ".4f", 0.0, 3.0, 0.1 * G),
-    "rbar": Slider("R̄ = R − r", ".3f", 0.1, 3.0, 0.0),
-    "n_eta": Slider("n_η", ".3f", 0.0, 4.0, 1.0),
+    "nu": Slider("ν = m/M", ".3f", 0.0, 4.0, 0.2, 2),
+    "omega0": Slider("ω₀", ".3f", 0.25, 2.5, 0.0, 3),
+    "n_x": Slider("n_x", ".3f", 0.0, 4.0, 0.2, 2),
+    "f0": Slider("F̄₀ = F₀/M", ".4f", 0.0, 3.0, 0.1 * G, 3),
+    "rbar": Slider("R̄ = R − r", ".3f", 0.1, 3.0, 0.0, 3),
+    "n_eta": Slider("n_η", ".3f", 0.0, 4.0, 1.0, 3),
 }
 """One slider per field of :class:`~bva_lib.Params` except ``g``."""
 
 N_STEPS = 400  # slider steps over its range
-NONLINEAR_RESULTS = ("nonlinear_peak", "mu_max", "nonlinear_valid")
+NONLINEAR_RESULTS = ("nonlinear_peak", "mu_max", "nonlinear_valid", "nonlinear_notes")
+LEAST_DAMPING_RATIO = 0.01  # the n_x slider reaches at least 4 n_x for this ratio
+NONLINEAR_MAX_PERIODS = 400  # integrations from rest that settle doubtful orbits stop here
+NONLINEAR_BUDGET = 1500  # estimated periods of those integrations per update, at most
 
 
 def slider_unit(name):
@@ -92,16 +113,52 @@ def _description(name):
     return f"{label} ({unit})" if unit else label
 
 
-def slider_range(name, start):
+def _classical(params):
+    """Den Hartog's tuning of the equivalent TMD, (rbar, n_eta), or None without a ball."""
+    try:
+        tuned = tune(params, "den_hartog")
+    except ValueError:
+        return None
+    return tuned.rbar, tuned.n_eta
+
+
+def slider_range(name, start, params=None):
     """The (min, max, step) of the slider for ``name`` around the start value ``start``.
 
-    The range always holds ``start``; fields that must stay positive (``omega0``,
-    ``rbar``) have a positive lower end.
+    The range runs from ``low_factor`` to ``high_factor`` times ``start`` (up to
+    ``least_high`` when ``start`` is 0), so it follows the start system whatever its
+    scale. Given the whole start system ``params``, the range also covers that system's
+    own scales: ``n_x`` reaches 4 times the damping of a 1 % damping ratio, and ``rbar``
+    and ``n_eta`` cover the classical (Den Hartog) tuning of the system, so that **Tune**
+    lands inside the range. Fields that must stay positive (``omega0``, ``rbar``) have a
+    positive lower end.
     """
     slider = SLIDERS[name]
-    high = max(slider.high_factor * start, slider.least_high)
+    high = slider.high_factor * start if start > 0 else slider.least_high
     low = slider.low_factor * start
+    if params is not None:
+        classical = _classical(params) if name in ("rbar", "n_eta") else None
+        if name == "n_x":
+            high = max(high, slider.high_factor * LEAST_DAMPING_RATIO * params.omega0)
+        elif name == "rbar" and classical:
+            low, high = min(low, 0.5 * classical[0]), max(high, 1.5 * classical[0])
+        elif name == "n_eta" and classical:
+            high = max(high, 2.0 * classical[1])
     return low, high, (high - low) / N_STEPS
+
+
+def readout_format(name, start):
+    """The readout format of the slider for ``name``: enough decimals for ``start``.
+
+    At least the decimals of the slider's ``fmt``, and as many as show ``digits``
+    significant digits of ``start`` (``".3f"`` for the paper's rbar, ``".5f"`` for an
+    n_x of 0.0006 1/s).
+    """
+    slider = SLIDERS[name]
+    decimals = int(slider.fmt[1:-1])
+    if start > 0:
+        decimals = max(decimals, slider.digits - 1 - math.floor(math.log10(start)))
+    return f".{decimals}f"
 
 
 def _png(figure):
@@ -125,19 +182,54 @@ def _figure(nrows=1, height=3.6):
     return figure, axes
 
 
-def _band(params, widen=(0.6, 1.45)):
-    """A frequency band around both resonances, rad/s."""
+def _band(params, widen=(0.6, 1.45), spreads=None):
+    """A frequency band around both resonances, rad/s.
+
+    ``widen`` gives the ends as factors of the lower and the higher of omega0 and
+    omega_abs. With ``spreads`` the band is then fitted to the system's resonances: it
+    is narrowed to at most ``spreads`` spreads of the fixed points (omega2 - omega1)
+    beyond the fixed points and the linear peaks, and widened to at least a quarter of
+    a spread beyond them, so that close resonances (a light ball) fill the view and far
+    ones (a detuned ball) stay in it.
+    """
     low = min(params.omega0, params.omega_abs) * widen[0]
     high = max(params.omega0, params.omega_abs) * widen[1]
-    return low, high
+    if spreads is None:
+        return low, high
+    omega1, omega2 = fixed_point_frequencies(params)
+    points = [omega1, omega2]
+    for system in (params, dataclasses.replace(params, nu=0.0)):
+        try:
+            points += [peak.omega for peak in linear_peaks(system)]
+        except ValueError:  # an undamped mode
+            pass
+    spread = omega2 - omega1 if omega2 > omega1 else 0.1 * params.omega0
+    low = min(max(low, min(points) - spreads * spread), min(points) - 0.25 * spread)
+    high = max(min(high, max(points) + spreads * spread), max(points) + 0.25 * spread)
+    return max(low, 0.5 * min(points)), high
+
+
+def _linear_grid(params, band, n):
+    """``n`` frequencies over ``band``, and more around each linear peak, so each is drawn."""
+    extra = []
+    for system in (params, dataclasses.replace(params, nu=0.0)):
+        for omega, width in peak_widths(system):
+            extra.append(omega + width * np.linspace(-2.0, 2.0, 41))
+    grid = np.concatenate([np.linspace(*band, n), *extra])
+    return np.unique(grid[(grid >= band[0]) & (grid <= band[1])])
 
 
 def _number(value, unit, decimals=4):
-    """A value for the table of numbers; inf is an undamped resonance, nan no value."""
+    """A value for the table of numbers; inf is an undamped resonance, nan no value.
+
+    At least ``decimals`` decimals, and as many as show four significant digits.
+    """
     if math.isinf(value):
         return "unbounded (an undamped mode)"
     if math.isnan(value):
         return "none"
+    if value != 0:
+        decimals = max(decimals, 3 - math.floor(math.log10(abs(value))))
     return f"{value:.{decimals}f} {unit}".strip()
 
 
@@ -197,15 +289,15 @@ class Explorer:
         self.results, self.timings = {}, {}
         self._holding = False
         self.sliders = {}
-        for name, slider in SLIDERS.items():
-            low, high, step = slider_range(name, getattr(params, name))
+        for name in SLIDERS:
+            low, high, step = slider_range(name, getattr(params, name), params)
             self.sliders[name] = widgets.FloatSlider(
                 value=getattr(params, name),
                 min=low,
                 max=high,
                 step=step,
                 description=_description(name),
-                readout_format=slider.fmt,
+                readout_format=readout_format(name, getattr(params, name)),
                 continuous_update=False,
                 style={"description_width": "9em"},
                 layout=widgets.Layout(width="32em"),
@@ -335,7 +427,7 @@ class Explorer:
         started = time.perf_counter()
         params = self.params
         bare = dataclasses.replace(params, nu=0.0)
-        omega = np.linspace(*_band(params), self.n_linear)
+        omega = _linear_grid(params, _band(params, spreads=3.0), self.n_linear)
         top_omega, top = _largest_peak(params)
         _, bare_top = _largest_peak(bare)
         self.results.update(
@@ -376,8 +468,17 @@ class Explorer:
         started = time.perf_counter()
         try:
             params = self.params
-            omega = np.linspace(*_band(params, (0.8, 1.25)), self.n_nonlinear)
-            response = frequency_response(params, omega)
+            band = _band(params, (0.8, 1.25), spreads=1.5)
+            # at least n_nonlinear frequencies, three across the narrowest linear peak
+            omega = frequency_grid(params, band, self.n_nonlinear, per_width=3,
+                                   max_points=4 * self.n_nonlinear)  # fmt: skip
+            # the orbits first; the doubtful ones settled from rest if that fits the budget
+            response = frequency_response(params, omega, check_from_rest=False)
+            doubtful = doubtful_frequencies(response)
+            periods = np.minimum(settling_periods(params, omega[doubtful]), NONLINEAR_MAX_PERIODS)
+            settled = not doubtful.any() or periods.sum() <= NONLINEAR_BUDGET
+            if doubtful.any() and settled:
+                response = frequency_response(params, omega, max_periods=NONLINEAR_MAX_PERIODS)
         except (ValueError, ArithmeticError, RuntimeError) as error:
             self._forget_nonlinear()
             self.nonlinear_image.value = _message_png(f"nonlinear response failed:\n{error}")
@@ -389,15 +490,23 @@ class Explorer:
         valid = response.valid
         x_amp = np.where(valid, response.x_amplitude, np.nan)
         mu = np.where(valid, response.mu_max, np.nan)
+        notes = response_notes(response)
+        if not settled:
+            notes.append(
+                f"{doubtful.sum()} doubtful frequencies were not settled from rest (too slow "
+                "to integrate here): the periodic orbits are shown"
+            )
         self.results.update(
-            nonlinear_peak=float(np.nanmax(x_amp)) if valid.any() else math.nan,
-            mu_max=float(np.nanmax(mu)) if valid.any() else math.nan,
+            nonlinear_peak=float(np.max(response.x_amplitude[valid])) if valid.any() else math.nan,
+            mu_max=float(np.max(response.mu_max[valid])) if valid.any() else math.nan,
             nonlinear_valid=bool(valid.all()),
+            nonlinear_notes=notes,
         )
         figure, (ax_x, ax_mu) = _figure(2, 5.2)
+        dense = _linear_grid(params, (omega[0], omega[-1]), self.n_linear)
         ax_x.plot(
-            omega,
-            linear_amplitude(params, omega),
+            dense,
+            linear_amplitude(params, dense),
             color=COLORS["absorber"],
             linestyle=":",
             label="linear",
@@ -413,15 +522,15 @@ class Explorer:
         ax_mu.plot(
             omega, mu, "o-", markersize=3, color=COLORS["omega2"], label="needed for pure rolling"
         )
-        if not valid.all():
-            for ax in (ax_x, ax_mu):
-                ax.plot(
-                    omega[~valid],
-                    np.zeros((~valid).sum()),
-                    "x",
-                    color=COLORS["bare"],
-                    label="leaves the model's domain",
-                )
+        missing = (
+            (response.left_domain, "x", COLORS["bare"], "leaves the model's domain"),
+            (response.solver_failed, "+", "grey", "no periodic solution found"),
+        )
+        for where, marker, color, label in missing:
+            if where.any():
+                for ax in (ax_x, ax_mu):
+                    ax.plot(omega[where], np.zeros(where.sum()), marker, color=color, label=label)
+        ax_x.set_xlim(omega[0], omega[-1])
         ax_x.set_ylabel("carrier amplitude (m)")
         ax_x.set_title(f"Nonlinear response at F̄₀ = {params.f0:.4g} m/s² (Figs. 4 and 7)")
         ax_mu.set_ylabel("friction coefficient μ (-)")
@@ -431,17 +540,20 @@ class Explorer:
             ax.legend(loc="upper right", fontsize=9)
         self.nonlinear_image.value = _png(figure)
         self.timings["nonlinear"] = time.perf_counter() - started
-        if valid.all():
+        if not notes:
             self._say(f"nonlinear views computed in {self.timings['nonlinear']:.2f} s")
         else:
-            self._say(
-                f"at {np.count_nonzero(~valid)} of {valid.size} frequencies the ball leaves the "
-                "model's domain (past the equator or detached): no numbers there",
-                error=True,
-            )
+            text = "; ".join(notes)
+            self._say(f"{text[0].upper()}{text[1:]}.", error=not valid.all())
         self._show_summary()
 
-    def _show_summary(self):
+    def summary_rows(self):
+        """The numbers shown, as (quantity, value with its unit) rows of text.
+
+        A value that does not exist is said in words (an undamped mode; no frequency
+        inside the model's domain), never shown as inf or nan; a nonlinear value taken
+        over part of the band only says so.
+        """
         r = self.results
         peak = _number(r["peak"], "m")
         if math.isfinite(r["peak"]) and r["peak"] > 0:
@@ -453,9 +565,17 @@ class Explorer:
             ("ball frequency √(g/1.4R̄)", _number(r["omega_abs"], "rad/s")),
         ]
         if "nonlinear_peak" in r:
-            rows += [
-                ("largest nonlinear amplitude", _number(r["nonlinear_peak"], "m")),
-                ("largest μ needed", _number(r["mu_max"], "")),
-            ]
+            names = ("largest nonlinear amplitude", "largest μ needed")
+            if math.isnan(r["nonlinear_peak"]):
+                rows += [(name, "none: no frequency solved inside the model's domain")
+                         for name in names]  # fmt: skip
+            else:
+                part = "" if r["nonlinear_valid"] else " (where solved inside the domain)"
+                values = (_number(r["nonlinear_peak"], "m"), _number(r["mu_max"], ""))
+                rows += [(name, value + part) for name, value in zip(names, values, strict=True)]
+        return rows
+
+    def _show_summary(self):
+        rows = self.summary_rows()
         body = "".join(f"<tr><td>{name}</td><td><b>{value}</b></td></tr>" for name, value in rows)
         self.summary.value = f'<table class="bva-explorer-numbers">{body}</table>'

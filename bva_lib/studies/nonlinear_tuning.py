@@ -5,6 +5,11 @@ objective is the largest steady-state carrier amplitude of the full nonlinear
 model over a resonant band, at a chosen force level, computed with
 :func:`bva_lib.frequency_response`, and minimised over (rbar, n_eta) by the
 Nelder-Mead method in logarithmic variables.
+
+The frequency windows of the nonlinear chapters come from the system itself:
+:func:`resonant_band` spans its fixed points and linear peaks, :func:`frequency_grid`
+puts enough frequencies across its narrowest peak (:func:`peak_widths`), and
+:func:`response_notes` says in words where a frequency response has no numbers and why.
 """
 
 import dataclasses
@@ -13,19 +18,399 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize
+from scipy.optimize import brentq, minimize
 
 from ..system import validation
+from ..system.model import linearisation
 from ..system.params import units
-from .response import frequency_response
+from .linear import bare_peak, linear_amplitude, linear_peaks
+from .response import (
+    DETACHED,
+    EQUATOR,
+    ETA_MARGIN,
+    NORMAL_MARGIN,
+    SOLVER_FAILED,
+    frequency_response,
+)
+from .tuning import fixed_point_frequencies
 
-__all__ = ["NonlinearPeak", "NonlinearTuning", "nonlinear_peak", "nonlinear_optimum"]
+__all__ = [
+    "NonlinearPeak",
+    "NonlinearTuning",
+    "nonlinear_peak",
+    "nonlinear_optimum",
+    "resonant_band",
+    "peak_widths",
+    "frequency_grid",
+    "status_spans",
+    "response_notes",
+    "doubtful_frequencies",
+    "settling_periods",
+    "BudgetedResponse",
+    "budgeted_response",
+]
 
 
 def _band(params, band):
     if band is None:
         return 0.8 * params.omega0, 1.25 * params.omega0
     return validation.band("band", band)
+
+
+def _frequencies_text(omega, mask):
+    """The frequencies where ``mask`` holds, as spans: ``"1.31-1.36, 1.4 rad/s"``."""
+    spans = status_spans(omega, mask)
+    parts = [f"{low:.4g}" if low == high else f"{low:.4g}–{high:.4g}" for low, high, _ in spans]
+    return ", ".join(parts) + " rad/s"
+
+
+def status_spans(omega, mask):
+    """The runs of consecutive frequencies where ``mask`` holds.
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies, rad/s, in ascending order.
+    mask : array_like of bool
+        Same length as ``omega``.
+
+    Returns
+    -------
+    list of (float, float, int)
+        ``(first, last, count)`` of each run: its first and last frequency (rad/s) and
+        how many frequencies it holds.
+    """
+    omega = np.asarray(omega, dtype=float)
+    mask = np.asarray(mask, dtype=bool)
+    if omega.shape != mask.shape:
+        raise ValueError(f"mask has shape {mask.shape}, omega {omega.shape}")
+    edges = np.diff(np.concatenate(([0], mask.astype(int), [0])))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    return [
+        (float(omega[a]), float(omega[b - 1]), int(b - a))
+        for a, b in zip(starts, stops, strict=True)
+    ]
+
+
+def _not_settled(response):
+    """Frequencies whose numbers come from an integration from rest that had not settled."""
+    # the message of bva_lib.solvers.settle for max_periods reached
+    pairs = zip(response.valid, response.messages, strict=True)
+    return np.array([bool(ok) and "NOT converged" in message for ok, message in pairs])
+
+
+def response_notes(response):
+    """Sentences saying where a frequency response has no numbers, and why.
+
+    Three cases are told apart, never one taken for another: the ball leaves the
+    model's domain (it reaches the cavity's equator or detaches: physics, the model has
+    no steady state there), the solver found no periodic solution (a numerical
+    failure), and the integration from rest that settles a doubtful frequency had not
+    converged within its ``max_periods`` (the numbers there describe the last period).
+
+    Parameters
+    ----------
+    response : FrequencyResponse
+        From :func:`bva_lib.frequency_response`.
+
+    Returns
+    -------
+    list of str
+        One clause per case that occurs, in plain text without a final full stop (empty
+        when every frequency was solved and settled). The frequencies are given as spans
+        in rad/s.
+    """
+    omega, status, total = response.omega, response.status, len(response.omega)
+    notes = []
+    left = response.left_domain
+    if left.any():
+        named = (("reaches the cavity's equator", EQUATOR), ("detaches", DETACHED))
+        kinds = [name for name, code in named if (status == code).any()]
+        notes.append(
+            f"the ball leaves the model's domain ({' or '.join(kinds)}) at "
+            f"{int(left.sum())} of {total} frequencies, {_frequencies_text(omega, left)}"
+        )
+    failed = status == SOLVER_FAILED
+    if failed.any():
+        notes.append(
+            f"the solver found no periodic solution at {int(failed.sum())} of {total} "
+            f"frequencies, {_frequencies_text(omega, failed)} (a numerical failure, not a "
+            "property of the motion)"
+        )
+    unsettled = _not_settled(response)
+    if unsettled.any():
+        notes.append(
+            f"from rest the motion had not settled at {int(unsettled.sum())} of {total} "
+            f"frequencies, {_frequencies_text(omega, unsettled)} (the numbers there are "
+            "those of the last period integrated)"
+        )
+    return notes
+
+
+def doubtful_frequencies(response):
+    """Where :func:`bva_lib.frequency_response` settles the choice by integrating from rest.
+
+    That is where no single stable periodic orbit was found (none, or several that
+    coexist), or where the only stable one comes close to the model's limits (a normal
+    reaction below ``NORMAL_MARGIN`` m g or ``|eta|`` above ``ETA_MARGIN`` rad, the
+    constants of :mod:`bva_lib.studies.response`).
+
+    Parameters
+    ----------
+    response : FrequencyResponse
+        Computed with or without ``check_from_rest``.
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    doubtful = np.zeros(len(response.omega), dtype=bool)
+    for i, orbits in enumerate(response.orbits):
+        stable = [orbit for orbit in orbits if orbit.stable]
+        if len(stable) != 1:
+            doubtful[i] = True
+            continue
+        orbit = stable[0]
+        doubtful[i] = orbit.normal_min < NORMAL_MARGIN or orbit.eta_max > ETA_MARGIN
+    return doubtful
+
+
+def settling_periods(params, omega, tol=1e-7):
+    """Forcing periods a transient of the linearised system takes to decay by ``tol``.
+
+    The slowest mode of the linearisation about rest decays like exp(-sigma t); the
+    transient from rest has shrunk by ``tol`` after ln(1/tol) / sigma seconds, that is
+    ln(1/tol) omega / (2 pi sigma) periods of the force. The nonlinear motion, which
+    swings wider, usually takes longer (two or three times), so this is an estimate of
+    the cost of :func:`bva_lib.steady_state` from rest, not a bound.
+
+    Parameters
+    ----------
+    params : Params
+    omega : float or array_like
+        Forcing frequency, rad/s.
+    tol : float
+        Relative size of the transient left.
+
+    Returns
+    -------
+    float or ndarray
+        Periods (inf for an undamped mode).
+    """
+    mass, damping, stiffness, _ = linearisation(params)
+    state = np.zeros((4, 4))
+    state[:2, 2:] = np.eye(2)
+    state[2:, :2], state[2:, 2:] = (
+        -np.linalg.solve(mass, stiffness),
+        -np.linalg.solve(mass, damping),
+    )
+    sigma = float(np.min(-np.linalg.eigvals(state).real))
+    omega = np.asarray(omega, dtype=float)
+    rate = 2 * math.pi * sigma
+    periods = math.log(1 / tol) * omega / rate if rate > 0 else np.full(omega.shape, math.inf)
+    return float(periods) if periods.ndim == 0 else periods
+
+
+@dataclass(frozen=True)
+class BudgetedResponse:
+    """A frequency response checked from rest only if that fits a budget, from
+    :func:`budgeted_response`.
+
+    Attributes
+    ----------
+    response : FrequencyResponse
+    checked : bool
+        The doubtful frequencies were settled by integrating from rest; if False the
+        response gives the periodic orbits only (the stable one, the largest where several
+        coexist), and a transient from rest that leaves the domain is not caught.
+    doubtful : int
+        Frequencies that needed an integration from rest.
+    periods : float
+        Estimated periods of integration those need (:func:`settling_periods`, each at
+        most ``max_periods``).
+    """
+
+    response: object
+    checked: bool
+    doubtful: int
+    periods: float
+
+
+def budgeted_response(params, omega, budget, *, max_periods=800, **options):
+    """:func:`bva_lib.frequency_response`, its checks from rest only within a budget.
+
+    The periodic orbits are found first without the checks; the frequencies that would
+    need one are counted (:func:`doubtful_frequencies`) and the periods of integration
+    they take estimated (:func:`settling_periods`, at most ``max_periods`` each). If the
+    estimate fits ``budget`` the response is computed again with the checks.
+
+    Parameters
+    ----------
+    params : Params
+    omega : array_like
+        Frequencies, rad/s.
+    budget : float
+        Periods of integration from rest allowed (estimated); 0 never integrates.
+    max_periods : int
+        Passed to :func:`bva_lib.steady_state` for each check.
+    **options
+        Passed to :func:`bva_lib.frequency_response`.
+
+    Returns
+    -------
+    BudgetedResponse
+    """
+    budget = validation.real("budget", budget, low=0.0)
+    max_periods = validation.count("max_periods", max_periods, 20)
+    orbits_only = frequency_response(params, omega, check_from_rest=False, **options)
+    doubtful = doubtful_frequencies(orbits_only)
+    estimate = np.minimum(settling_periods(params, orbits_only.omega[doubtful]), max_periods)
+    periods = float(np.sum(estimate))
+    if not doubtful.any():
+        return BudgetedResponse(orbits_only, True, 0, 0.0)
+    if periods > budget:
+        return BudgetedResponse(orbits_only, False, int(doubtful.sum()), periods)
+    checked = frequency_response(params, omega, max_periods=max_periods, **options)
+    return BudgetedResponse(checked, True, int(doubtful.sum()), periods)
+
+
+def resonant_band(params, below=0.75, above=0.75, *, rounding=20, least_peak=0.0):
+    """The band of a system's resonances, from its own fixed points and linear peaks.
+
+    The band runs from ``below`` times the spread of the fixed points,
+    omega2 - omega1 (:func:`bva_lib.fixed_point_frequencies`), under the lowest of the
+    fixed points and the linear AFC's maxima with and without the absorber (those at
+    least ``least_peak`` times the largest), to ``above`` spreads over the highest. Its
+    ends are rounded outwards to a round step (1, 2 or 5 times a power of ten) of at
+    most a ``rounding``-th of its width. Without a ball (``nu`` = 0) the spread is
+    replaced by four half-power widths of the bare carrier's peak, ``8 n_x`` (or
+    ``0.1 omega0`` without damping).
+
+    Parameters
+    ----------
+    params : Params
+    below, above : float
+        Margins under and over the resonances, in fixed-point spreads (>= 0).
+    rounding : int
+        The ends are multiples of a round step of at most width / ``rounding``.
+    least_peak : float
+        Maxima of the AFC with the absorber lower than this fraction of its largest are
+        left out (for example a small resonance of a detuned ball far from the structure's).
+
+    Returns
+    -------
+    (float, float)
+        ``(low, high)`` in rad/s, ``0 < low < high``.
+    """
+    below = validation.real("below", below, low=0.0)
+    above = validation.real("above", above, low=0.0)
+    rounding = validation.count("rounding", rounding, 1)
+    least_peak = validation.real("least_peak", least_peak, low=0.0, high=1.0)
+    omega1, omega2 = fixed_point_frequencies(params)
+    points = [omega1, omega2]
+    try:
+        peaks = linear_peaks(params)
+        largest = max((peak.amplitude for peak in peaks), default=0.0)
+        points += [peak.omega for peak in peaks if peak.amplitude >= least_peak * largest]
+    except ValueError:  # an undamped mode: no finite maxima, the fixed points remain
+        pass
+    try:
+        points.append(bare_peak(params).omega)
+    except ValueError:  # no damping or no force: no bare peak
+        pass
+    spread = omega2 - omega1
+    if not spread > 0:
+        spread = 8 * params.n_x if params.n_x > 0 else 0.1 * params.omega0
+    low, high = min(points) - below * spread, max(points) + above * spread
+    if low <= 0:
+        low = 0.5 * min(points)
+    exponent = math.floor(math.log10((high - low) / rounding))
+    mantissa = (high - low) / rounding / 10.0**exponent
+    step = (5 if mantissa >= 5 else 2 if mantissa >= 2 else 1) * 10.0**exponent
+    digits = max(0, -exponent)
+    rounded_low = round(math.floor(low / step) * step, digits)
+    rounded_high = round(math.ceil(high / step) * step, digits)
+    if rounded_low <= 0:
+        rounded_low = low
+    return float(rounded_low), float(rounded_high)
+
+
+def peak_widths(params):
+    """Half-power widths of the linear AFC's maxima.
+
+    For each maximum of :func:`bva_lib.linear_peaks` the frequencies on either side where
+    the amplitude has fallen to 1/sqrt(2) of the peak are found (a side on which the AFC
+    rises above the peak first, towards a higher maximum, is skipped, and the width is
+    then twice the other side's half width).
+
+    Parameters
+    ----------
+    params : Params
+
+    Returns
+    -------
+    list of (float, float)
+        ``(omega, width)`` per maximum, rad/s; empty when the AFC has no finite maximum
+        (an undamped mode, or no force).
+    """
+    try:
+        peaks = linear_peaks(params)
+    except ValueError:
+        return []
+    offsets = np.geomspace(1e-7, 0.9, 800)  # relative to the peak's frequency
+    widths = []
+    for peak in peaks:
+        level = peak.amplitude / math.sqrt(2)
+
+        def drop(w, level=level):
+            return linear_amplitude(params, w) - level
+
+        halves = []
+        for sign in (-1.0, 1.0):
+            w = peak.omega * (1 + sign * offsets)
+            a = linear_amplitude(params, w)
+            below = np.flatnonzero(a < level)
+            higher = np.flatnonzero(a > peak.amplitude * (1 + 1e-9))
+            if below.size and not (higher.size and higher[0] < below[0]):
+                k = below[0]
+                inner = peak.omega if k == 0 else w[k - 1]
+                halves.append(abs(brentq(drop, inner, w[k], xtol=1e-12) - peak.omega))
+        if halves:
+            widths.append((peak.omega, sum(halves) if len(halves) == 2 else 2 * halves[0]))
+    return widths
+
+
+def frequency_grid(params, band, n_omega, *, per_width=8, max_points=2001):
+    """Evenly spaced frequencies over ``band``, enough of them across the narrowest peak.
+
+    Parameters
+    ----------
+    params : Params
+    band : (float, float)
+        rad/s.
+    n_omega : int
+        The least number of frequencies (>= 3).
+    per_width : int
+        Frequencies wanted across the half-power width of the narrowest linear maximum
+        inside the band (:func:`peak_widths`).
+    max_points : int
+        The most frequencies returned, whatever the peaks.
+
+    Returns
+    -------
+    ndarray
+        ``max(n_omega, per_width * (high - low) / narrowest width + 1)`` frequencies, at
+        most ``max_points``, from ``low`` to ``high`` (rad/s).
+    """
+    low, high = validation.band("band", band)
+    n_omega = validation.count("n_omega", n_omega, 3)
+    per_width = validation.count("per_width", per_width, 1)
+    max_points = validation.count("max_points", max_points, n_omega)
+    inside = [width for omega, width in peak_widths(params) if low <= omega <= high]
+    n = n_omega
+    if inside:
+        n = max(n, math.ceil(per_width * (high - low) / min(inside)) + 1)
+    return np.linspace(low, high, min(n, max_points))
 
 
 @dataclass(frozen=True)
@@ -43,12 +428,17 @@ class NonlinearPeak:
         ``"ok"``, ``"left_domain"`` or ``"solver_failed"``.
     message : str
         A sentence on the outcome, naming the frequencies concerned.
+    solves : int
+        The work it took, in harmonic-balance solves: the points of the continuation
+        curve and the frequencies of the band (a measure of the processor time that does
+        not depend on the machine or on its load).
     """
 
     peak: float
     omega: float
     status: str
     message: str
+    solves: int = 0
 
 
 def nonlinear_peak(params, band=None, n_omega=81, *, max_iter=30):
@@ -79,15 +469,16 @@ def nonlinear_peak(params, band=None, n_omega=81, *, max_iter=30):
     n_omega = validation.count("n_omega", n_omega, 3)
     omega = np.linspace(low, high, n_omega)
     response = frequency_response(params, omega, check_from_rest=False, max_iter=max_iter)
+    solves = len(response.branch.omega) + n_omega
     if response.solver_failed.any():
-        where = ", ".join(f"{w:.4g}" for w in omega[response.solver_failed])
+        where = _frequencies_text(omega, response.solver_failed)
         first = response.messages[int(np.argmax(response.solver_failed))]
-        message = f"the solver failed at {where} rad/s: {first}"
-        return NonlinearPeak(math.nan, math.nan, "solver_failed", message)
+        message = f"the solver failed at {where}: {first}"
+        return NonlinearPeak(math.nan, math.nan, "solver_failed", message, solves)
     if response.left_domain.any():
-        where = ", ".join(f"{w:.4g}" for w in omega[response.left_domain])
+        where = _frequencies_text(omega, response.left_domain)
         return NonlinearPeak(math.inf, math.nan, "left_domain",
-                             f"the ball leaves the model's domain at {where} rad/s")  # fmt: skip
+                             f"the ball leaves the model's domain at {where}", solves)  # fmt: skip
     a = response.x_amplitude
     i = int(np.argmax(a))
     peak, at = float(a[i]), float(omega[i])
@@ -98,7 +489,7 @@ def nonlinear_peak(params, band=None, n_omega=81, *, max_iter=30):
             shift = 0.5 * (left - right) / curvature
             step = omega[1] - omega[0]
             peak, at = float(mid - 0.25 * (left - right) * shift), float(omega[i] + shift * step)
-    return NonlinearPeak(peak, at, "ok", f"peak {peak:.6g} m at {at:.6g} rad/s")
+    return NonlinearPeak(peak, at, "ok", f"peak {peak:.6g} m at {at:.6g} rad/s", solves)
 
 
 @dataclass(frozen=True)
@@ -108,19 +499,39 @@ class NonlinearTuning:
     Attributes
     ----------
     rbar : float
-        Optimum R - r, m.
+        Optimum R - r, m (the start when no setting inside the domain was found).
     n_eta : float
-        Optimum absorber damping, 1/s.
+        Optimum absorber damping, 1/s (likewise).
     peak : float
-        Largest carrier amplitude over the band at the optimum, m.
+        Largest carrier amplitude over the band at the optimum, m; ``inf`` when no
+        setting tried keeps the ball inside the model's domain, NaN when only solver
+        failures were met.
     omega_peak : float
-        Where that peak lies, rad/s.
+        Where that peak lies, rad/s; NaN unless a setting inside the domain was found.
     start_peak : float
-        The same for the starting setting, m.
+        The same for the starting setting, m (``inf``: the ball leaves the domain at the
+        start; NaN: the solver failed there).
     evaluations : int
         Peak evaluations used.
     seconds : float
         Wall time, s.
+    status : str
+        ``"ok"`` (converged to the tolerance), ``"budget"`` (stopped by
+        ``max_evaluations`` or ``max_seconds``; the best setting found is returned),
+        ``"left_domain"`` (no setting tried keeps the ball inside the model's domain)
+        or ``"solver_failed"`` (no setting tried was solved inside the domain, and the
+        solver failed at some).
+    message : str
+        A sentence on the outcome.
+    start_status : str
+        ``status`` of :class:`NonlinearPeak` at the start.
+    outside : int
+        Settings tried at which the ball left the model's domain.
+    failed : int
+        Settings tried at which the solver failed.
+    solves : int
+        The work spent, in harmonic-balance solves (``NonlinearPeak.solves`` summed
+        over the settings tried).
     """
 
     rbar: float
@@ -130,10 +541,39 @@ class NonlinearTuning:
     start_peak: float
     evaluations: int
     seconds: float
+    status: str = "ok"
+    message: str = ""
+    start_status: str = "ok"
+    outside: int = 0
+    failed: int = 0
+    solves: int = 0
+
+    @property
+    def found(self):
+        """A setting inside the model's domain was found (``peak`` is finite)."""
+        return self.status in ("ok", "budget")
 
 
-def nonlinear_optimum(params, band=None, start=None, n_omega=61, xatol=1e-4):
+class _OutOfBudget(Exception):
+    """Raised inside the objective when a budget (``max_seconds``, ``max_solves``) is spent."""
+
+
+# Settings tried around a start at which the ball leaves the domain: factors on rbar and
+# n_eta (a shorter, better damped ball swings less).
+RESCUE_RBAR = (1.0, 0.9, 0.8, 1.1)
+RESCUE_N_ETA = (1.0, 2.0, 4.0)
+
+
+def nonlinear_optimum(params, band=None, start=None, n_omega=61, xatol=1e-4, *,
+                      max_evaluations=400, max_solves=None, max_seconds=None,
+                      alternatives=()):  # fmt: skip
     """Minimise the nonlinear peak carrier amplitude over (rbar, n_eta).
+
+    A setting at which the ball leaves the model's domain somewhere in the band (or at
+    which the solver fails) counts as infinitely bad. If the start is such a setting,
+    the ``alternatives`` and a few settings around the start are tried first (rbar
+    times 0.8 to 1.1, n_eta times 1 to 4) and the search starts from the best of them
+    inside the domain; if none is, the result says so (``status``) instead of searching.
 
     Parameters
     ----------
@@ -148,37 +588,141 @@ def nonlinear_optimum(params, band=None, start=None, n_omega=61, xatol=1e-4):
         Frequencies per peak evaluation.
     xatol : float
         Tolerance on log(rbar) and log(n_eta).
+    max_evaluations : int
+        Most evaluations the Nelder-Mead search may use (its ``maxfev``).
+    max_solves : int, optional
+        Most harmonic-balance solves the whole search may spend
+        (``NonlinearPeak.solves``; a budget of work proportional to processor time,
+        the same on every machine): once spent, the search stops with the best setting
+        found so far.
+    max_seconds : float, optional
+        Processor time (of this process, ``time.process_time()``, s) after which the
+        search stops with the best setting found so far. Processor time rather than wall
+        time, so that other work on a shared machine does not cut the search short.
+    alternatives : sequence of (float, float)
+        Settings (rbar, n_eta) to try when the start leaves the model's domain, for
+        example the linear optimum of the structure.
 
     Returns
     -------
     NonlinearTuning
+        ``status`` and ``message`` say whether the search converged, stopped at its
+        budget, or found no setting inside the model's domain.
     """
-    began = time.perf_counter()
+    began, began_cpu = time.perf_counter(), time.process_time()
     rbar0, n_eta0 = start if start is not None else (params.rbar, params.n_eta)
     unit = units()
     rbar0 = validation.real("start rbar", rbar0, low=0.0, low_open=True, unit=unit["rbar"])
     n_eta0 = validation.real("start n_eta", n_eta0, low=0.0, low_open=True, unit=unit["n_eta"])
+    max_evaluations = validation.count("max_evaluations", max_evaluations, 3)
+    if max_solves is not None:
+        max_solves = validation.count("max_solves", max_solves, 1)
+    if max_seconds is not None:
+        max_seconds = validation.real("max_seconds", max_seconds, low=0.0, low_open=True,
+                                      unit="s")  # fmt: skip
     count = 0
+    spent = {"solves": 0, "over": ""}  # work done, and which budget ran out
+    tried = {}  # (log rbar, log n_eta) -> NonlinearPeak: no setting is solved twice
+    best = {"value": math.inf, "x": None}
+
+    def peak_at(v):
+        key = (float(v[0]), float(v[1]))
+        if key not in tried:
+            if tried:  # the start is always evaluated
+                if max_seconds is not None and time.process_time() - began_cpu > max_seconds:
+                    spent["over"] = (
+                        f"{time.process_time() - began_cpu:.0f} s of processor time (the "
+                        f"budget of {max_seconds:g} s)"
+                    )
+                    raise _OutOfBudget
+                if max_solves is not None and spent["solves"] >= max_solves:
+                    spent["over"] = (
+                        f"{spent['solves']} harmonic-balance solves (the budget of {max_solves})"
+                    )
+                    raise _OutOfBudget
+            trial = dataclasses.replace(params, rbar=math.exp(key[0]), n_eta=math.exp(key[1]))
+            tried[key] = nonlinear_peak(trial, band, n_omega)
+            spent["solves"] += tried[key].solves
+        return tried[key]
 
     def objective(v):
         nonlocal count
         count += 1
-        trial = dataclasses.replace(params, rbar=math.exp(v[0]), n_eta=math.exp(v[1]))
-        return nonlinear_peak(trial, band, n_omega).peak
+        found = peak_at(v)
+        value = found.peak if found.status == "ok" else math.inf  # NaN, inf: unusable
+        if value < best["value"]:
+            best.update(value=value, x=np.array(v, dtype=float))
+        return value
+
+    def result(x, status, message):
+        statuses = [p.status for p in tried.values()]
+        outside, failed = statuses.count("left_domain"), statuses.count("solver_failed")
+        at_start = np.array_equal(x, np.log([rbar0, n_eta0]))
+        rbar, n_eta = (rbar0, n_eta0) if at_start else (float(v) for v in np.exp(x))
+        found = tried.get((float(x[0]), float(x[1])))
+        peak, omega_peak = (found.peak, found.omega) if found else (math.nan, math.nan)
+        if status not in ("ok", "budget"):
+            peak = math.inf if status == "left_domain" else math.nan
+        return NonlinearTuning(
+            rbar, n_eta, peak, omega_peak, start_found.peak, count + 1,
+            time.perf_counter() - began, status, message, start_found.status, outside, failed,
+            spent["solves"],
+        )  # fmt: skip
 
     x0 = np.log([rbar0, n_eta0])
     start_peak = objective(x0)
-    simplex = np.array([x0, x0 + [0.05, 0.0], x0 + [0.0, 0.2]])
-    result = minimize(
-        objective,
-        x0,
-        method="Nelder-Mead",
-        options={"xatol": xatol, "fatol": 1e-7, "initial_simplex": simplex, "maxfev": 400},
+    start_found = tried[(float(x0[0]), float(x0[1]))]
+    out_of_time = False
+    if not math.isfinite(start_peak):
+        others = [np.log(validation.reals("alternative", pair, low=0.0, low_open=True))
+                  for pair in alternatives]  # fmt: skip
+        others += [x0 + np.log([factor_r, factor_n]) for factor_r in RESCUE_RBAR
+                   for factor_n in RESCUE_N_ETA if (factor_r, factor_n) != (1.0, 1.0)]  # fmt: skip
+        try:
+            for other in others:
+                objective(other)
+        except _OutOfBudget:
+            out_of_time = True
+        if best["x"] is None:
+            statuses = [p.status for p in tried.values()]
+            status = "solver_failed" if "solver_failed" in statuses else "left_domain"
+            outside, failed = statuses.count("left_domain"), statuses.count("solver_failed")
+            parts = []  # what happened at the settings tried
+            if outside:
+                parts.append(f"at {outside} the ball leaves the model's domain in the band")
+            if failed:
+                parts.append(f"at {failed} the solver failed")
+            budget = f" before the budget ran out at {spent['over']}" if out_of_time else ""
+            message = (
+                f"no setting inside the model's domain: of {len(tried)} settings tried "
+                f"{'(the alternatives given and those) ' if alternatives else ''}"
+                f"around the start{budget} (rbar x {min(RESCUE_RBAR):g} to "
+                f"{max(RESCUE_RBAR):g}, n_eta x {min(RESCUE_N_ETA):g} to "
+                f"{max(RESCUE_N_ETA):g}), {' and '.join(parts)}"
+            )
+            return result(x0, status, message)
+        x0 = best["x"]
+    if not out_of_time:
+        simplex = np.array([x0, x0 + [0.05, 0.0], x0 + [0.0, 0.2]])
+        try:
+            search = minimize(
+                objective,
+                x0,
+                method="Nelder-Mead",
+                options={"xatol": xatol, "fatol": 1e-7, "initial_simplex": simplex,
+                         "maxfev": max_evaluations},
+            )  # fmt: skip
+        except _OutOfBudget:
+            out_of_time = True
+    if out_of_time:
+        message = (
+            f"stopped after {spent['over']} before converging: the best setting found is returned"
+        )
+        return result(best["x"], "budget", message)
+    if search.status == 0:
+        return result(search.x, "ok", f"converged after {count + 1} evaluations")
+    message = (
+        f"stopped after {count + 1} evaluations (the budget of {max_evaluations}) before "
+        "converging: the best setting found is returned"
     )
-    rbar, n_eta = (float(v) for v in np.exp(result.x))
-    best = dataclasses.replace(params, rbar=rbar, n_eta=n_eta)
-    found = nonlinear_peak(best, band, n_omega)
-    peak, omega_peak = found.peak, found.omega
-    return NonlinearTuning(
-        rbar, n_eta, peak, omega_peak, start_peak, count + 1, time.perf_counter() - began
-    )
+    return result(search.x, "budget", message)

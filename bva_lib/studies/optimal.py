@@ -186,16 +186,24 @@ def _result(params, rbar, n_eta, method):
 
 
 def _optimise(params, objective, starts):
-    """Nelder-Mead in (log rbar, log n_eta) from several starts; the best end point."""
+    """Nelder-Mead in (log rbar, log n_eta) from several starts; the best end point.
+
+    The objective is divided by its value at the first start, so that the tolerance on it
+    is relative: the rounding noise of a large or badly conditioned objective (the mean
+    square of a light ball, about 1e-12 of its value) would otherwise never let the
+    simplex meet an absolute tolerance, and the search would run to its iteration limit.
+    Nelder-Mead only compares values, so the scale changes no step, only when it stops.
+    """
 
     def f(v):
         return objective(dataclasses.replace(params, rbar=math.exp(v[0]), n_eta=math.exp(v[1])))
 
+    scale = abs(f(np.log(starts[0]))) or 1.0
     best = None
     for rbar, n_eta in starts:
         x0 = np.log([rbar, n_eta])
-        result = minimize(f, x0, method="Nelder-Mead",
-                          options={"xatol": 1e-10, "fatol": 1e-14, "maxiter": 4000})  # fmt: skip
+        result = minimize(lambda v: f(v) / scale, x0, method="Nelder-Mead",
+                          options={"xatol": 1e-10, "fatol": 1e-11, "maxiter": 4000})  # fmt: skip
         if best is None or result.fun < best.fun:
             best = result
     return np.exp(best.x)
@@ -204,6 +212,11 @@ def _optimise(params, objective, starts):
 def _graphical(params):
     rbar = equal_height_rbar(params, n_eta=params.n_eta)
     roots = equal_height_n_eta(params, rbar=rbar)
+    if not len(roots):
+        raise ValueError(
+            f"the graphical tuning has no solution: at rbar = {rbar:.6g} m (equal heights "
+            f"with n_eta = {params.n_eta:.6g} 1/s) no n_eta gives equal heights at omega1, omega2"
+        )
     heights = [peak_amplitude(dataclasses.replace(params, rbar=rbar, n_eta=n)) for n in roots]
     return rbar, float(roots[int(np.argmin(heights))])
 
@@ -249,6 +262,13 @@ def tune(params, method="minimax"):
     Returns
     -------
     TuningResult
+
+    Raises
+    ------
+    ValueError
+        For an unknown method or a system without a ball (``nu = 0``), and for the
+        graphical method when it has no solution (no equal-height ``rbar`` with the
+        system's ``n_eta`` held, or no equal-height ``n_eta`` at that ``rbar``).
     """
     validation.choice("method", method, METHODS)
     validation.absorber("tuning", params)

@@ -576,3 +576,171 @@ def sliding_peak_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, progress=False
         valid=valid,
         converged=table(lambda state: state.converged, bool),
     )
+
+
+# --- The sweep over linings, with the rolling response where the ball cannot slip ----------
+
+__all__ += ["SlidingBandSweep", "sliding_band_sweep"]
+
+
+@dataclass(frozen=True)
+class SlidingBandSweep(SlidingPeakSweep):
+    """A :class:`SlidingPeakSweep` that integrates only where the ball can slip.
+
+    The result of :func:`sliding_band_sweep`; rows are static coefficients, columns
+    frequencies, as in :class:`SlidingPeakSweep` (``peak``, ``omega_peak``, ...).
+
+    Attributes
+    ----------
+    rolling : ndarray of bool, shape (n_mu, n_omega)
+        True where rolling needs less friction than ``mu_s`` all through the stable
+        periodic response of the rolling model (harmonic balance): the ball sticks there,
+        the sliding model's steady state is the rolling one, and its numbers (slip
+        fraction 0) were taken from it instead of integrating.
+    status : ndarray of str, shape (n_mu, n_omega)
+        ``"rolling"`` where the rolling response was taken, ``"left_out"`` where the
+        budget of periods left no room for an integration (no numbers), else the
+        ``status`` of :func:`steady_state_sliding` (``"converged"``, ``"not_converged"``,
+        ``"detached"``, ``"equator"`` or ``"solver_failed"``).
+    periods : ndarray of int, shape (n_mu, n_omega)
+        Forcing periods integrated (0 where the rolling response was taken or left out).
+    max_periods : int
+        The most periods any integration was allowed.
+    """
+
+    rolling: np.ndarray
+    status: np.ndarray
+    periods: np.ndarray
+    max_periods: int
+
+    @property
+    def left_out(self):
+        """Where the budget left no room for an integration, (n_mu, n_omega) bool."""
+        return self.status == "left_out"
+
+    @property
+    def integrated(self):
+        """Where the sliding model was integrated, (n_mu, n_omega) bool."""
+        return ~self.rolling
+
+
+def sliding_band_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, rolling=None, budget=None,
+                       min_periods=40, max_periods=3000, progress=False, **options):  # fmt: skip
+    """Like :func:`sliding_peak_sweep`, integrating only where the ball can slip.
+
+    Where the rolling model's periodic response reached from rest (harmonic balance,
+    :func:`bva_lib.frequency_response`) is stable and needs a friction ratio below
+    ``mu_s`` over the whole period, the ball sticks all the time: the rolling orbit is
+    then a steady state of the sliding model too, and its amplitude is taken (slip
+    fraction 0) instead of integrating the sliding model from rest. (A transient that
+    slips on the way is assumed to end on that orbit.) Everywhere else
+    :func:`steady_state_sliding` integrates from rest, each for at most ``max_periods``
+    periods, and for about ``budget`` periods in all. The budget is shared as the sweep
+    goes: each integration may use one and a half times the average left per remaining
+    integration (whole chunks of periods, at least ``min_periods``), so that what the
+    quickly settling ones leave over goes to the slow ones. Where the budget would leave
+    fewer than ``min_periods`` per integration, whole frequencies are left out of the
+    integration (evenly over the band, their rolling entries kept) until it does not.
+
+    Parameters
+    ----------
+    params : Params
+    mu_s : array_like
+        Static friction coefficients, dimensionless, >= 0; a non-empty 1-D sequence.
+    omega : array_like
+        Forcing frequencies, rad/s, > 0; a non-empty 1-D sequence.
+    kinetic_ratio : float
+        mu_k / mu_s, 0 <= kinetic_ratio <= 1. Default 0.8.
+    rolling : FrequencyResponse, optional
+        The rolling model's response at ``omega``; computed when not given.
+    budget : int, optional
+        Most forcing periods integrated in all; None for no bound but ``max_periods``.
+    min_periods : int
+        Fewest periods an integration is given under the budget (>= 20).
+    max_periods : int
+        Most periods of each integration (>= ``min_periods``).
+    progress : bool
+        Show a progress bar over the coefficients (``tqdm.auto``).
+    **options
+        Passed to :func:`steady_state_sliding` (``tol``, ...).
+
+    Returns
+    -------
+    SlidingBandSweep
+
+    Raises
+    ------
+    ValueError
+        As :func:`sliding_peak_sweep`, or if ``rolling`` is not at the frequencies ``omega``.
+    """
+    from .response import frequency_response
+
+    mu_s = np.atleast_1d(validation.reals("mu_s", mu_s, low=0.0))
+    if mu_s.ndim != 1 or mu_s.size == 0:
+        raise ValueError(f"mu_s must be a non-empty 1-D sequence of coefficients, got {mu_s!r}")
+    omega = validation.frequencies("omega", omega)
+    kinetic_ratio = validation.real("kinetic_ratio", kinetic_ratio, low=0.0, high=1.0)
+    if rolling is None:
+        rolling = frequency_response(params, omega)
+    elif rolling.omega.shape != omega.shape or not np.allclose(rolling.omega, omega):
+        raise ValueError("rolling: a frequency response at other frequencies than omega")
+    min_periods = validation.count("min_periods", min_periods, 20)
+    max_periods = validation.count("max_periods", max_periods, min_periods)
+    sticks = rolling.valid & rolling.stable
+    use_rolling = sticks[None, :] & (rolling.mu_max[None, :] < mu_s[:, None])
+    columns = np.arange(omega.size)
+    if budget is not None:
+        budget = validation.count("budget", budget, min_periods)
+        while columns.size > 1 and (~use_rolling[:, columns]).sum() * min_periods > budget:
+            # thin the integrated frequencies evenly, the band's ends kept
+            keep = np.unique(np.round(np.linspace(0, omega.size - 1, columns.size - 1)))
+            columns = keep.astype(int)
+    integrate_here = np.zeros(omega.size, dtype=bool)
+    integrate_here[columns] = True
+    shape = (mu_s.size, omega.size)
+    x = np.full(shape, np.nan)
+    slip = np.full(shape, np.nan)
+    valid = np.zeros(shape, dtype=bool)
+    converged = np.zeros(shape, dtype=bool)
+    used = np.zeros(shape, dtype=bool)
+    status = np.full(shape, "", dtype=object)
+    periods = np.zeros(shape, dtype=int)
+    chunk = options.get("chunk", 20)
+    remaining_periods = budget
+    remaining_states = int((~use_rolling[:, integrate_here]).sum())
+    allowed_most = 0
+    rows = range(mu_s.size)
+    if progress:
+        from tqdm.auto import tqdm
+
+        rows = tqdm(rows, desc="friction coefficients")
+    for i in rows:
+        s = float(mu_s[i])
+        for j, w in enumerate(omega):
+            if use_rolling[i, j]:
+                x[i, j], slip[i, j] = rolling.x_amplitude[j], 0.0
+                valid[i, j] = converged[i, j] = used[i, j] = True
+                status[i, j] = "rolling"
+                continue
+            if not integrate_here[j]:
+                status[i, j] = "left_out"
+                continue
+            allowed = max_periods
+            if budget is not None:
+                share = 1.5 * max(remaining_periods, 0) / remaining_states
+                allowed = min(max_periods, max(min_periods, int(share // chunk) * chunk))
+            allowed_most = max(allowed_most, allowed)
+            state = steady_state_sliding(params, float(w), s, kinetic_ratio * s,
+                                         max_periods=allowed, **options)  # fmt: skip
+            if budget is not None:
+                remaining_periods -= state.periods
+                remaining_states -= 1
+            valid[i, j], converged[i, j] = state.valid, state.converged
+            status[i, j], periods[i, j] = state.status, state.periods
+            if state.valid:
+                x[i, j], slip[i, j] = state.x_amplitude, state.slip_fraction
+    return SlidingBandSweep(
+        mu_s=mu_s, mu_k=kinetic_ratio * mu_s, omega=omega, x_amplitude=x, slip_fraction=slip,
+        valid=valid, converged=converged, rolling=used, status=status, periods=periods,
+        max_periods=allowed_most,
+    )  # fmt: skip

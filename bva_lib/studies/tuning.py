@@ -18,6 +18,7 @@ from .linear import linear_amplitude
 __all__ = [
     "fixed_point_frequencies",
     "fixed_point_heights",
+    "fixed_point_band",
     "equal_height_rbar",
     "equal_height_n_eta",
     "equal_height_curve",
@@ -66,7 +67,45 @@ def fixed_point_heights(params, name, values):
     for value in np.atleast_1d(values):
         p = dataclasses.replace(params, **{name: float(value)})
         heights.append(linear_amplitude(p, np.array(fixed_point_frequencies(p))))
-    return np.array(heights)
+    return np.array(heights, dtype=float).reshape(-1, 2)  # (0, 2) for no values
+
+
+def fixed_point_band(params, margins=(1.0, 1.0), include=()):
+    """A frequency band framing the fixed frequencies omega1, omega2 and given frequencies.
+
+    The band reaches ``margins[0]`` times the spacing omega2 - omega1 below the lowest of
+    omega1 and ``include``, and ``margins[1]`` times it above the highest of omega2 and
+    ``include``, so it follows the system: narrow for a light ball, wide for a heavy one,
+    and stretched to show, say, the maxima of a detuned absorber's AFC.
+
+    Parameters
+    ----------
+    params : Params
+        Only ``omega0`` and ``nu`` are used (through :func:`fixed_point_frequencies`).
+    margins : (float, float)
+        Margins below and above, in units of omega2 - omega1 (>= 0).
+    include : sequence of float
+        Further frequencies to frame, rad/s (for example the AFC's maxima).
+
+    Returns
+    -------
+    (float, float)
+        ``(low, high)``, rad/s, with ``0 < low < high``; ``low`` is at least a tenth of
+        omega1.
+
+    Raises
+    ------
+    ValueError
+        If ``params.nu`` is 0 (the fixed frequencies coincide) or a margin is negative.
+    """
+    validation.absorber("fixed_point_band", params)
+    below, above = (validation.real("margin", m, low=0.0) for m in margins)
+    omega1, omega2 = fixed_point_frequencies(params)
+    spacing = omega2 - omega1
+    include = [validation.real("include", w, low=0.0, low_open=True) for w in include]
+    low = min([omega1, *include]) - below * spacing
+    high = max([omega2, *include]) + above * spacing
+    return max(low, 0.1 * omega1), high
 
 
 def _roots_on_grid(function, grid):
