@@ -33,6 +33,8 @@ import argparse
 import functools
 import importlib.util
 import json
+import math
+import os
 import shutil
 import subprocess
 import sys
@@ -45,6 +47,7 @@ NOTEBOOKS = ROOT / "notebooks"
 BOOK = ROOT / "book"
 CONFIG = ROOT / "_config.yml"
 CELL_TIMEOUT = 600  # seconds per cell
+HEADLESS = "BVA_HEADLESS"  # bva_lib.faces.progress.HEADLESS: no progress bars
 
 
 @functools.cache
@@ -91,7 +94,73 @@ def _failure_message(notebook, error):
     return f"notebook {notebook.name} failed in {where}: {ename}: {evalue}"
 
 
-def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIMEOUT, quiet=False):
+def _execute_one(notebook, target, parameters, timeout):
+    """Execute ``notebook`` with papermill into ``target`` in this process.
+
+    Raises
+    ------
+    NotebookFailed
+        Naming the notebook and the failing cell.
+    """
+    import papermill
+
+    try:
+        papermill.execute_notebook(
+            str(notebook),
+            str(target),
+            parameters=parameters or {},
+            kernel_name="python3",
+            cwd=str(Path(notebook).parent),
+            execution_timeout=timeout,
+            progress_bar=False,
+            log_output=False,
+        )
+    except papermill.PapermillExecutionError as error:
+        raise NotebookFailed(_failure_message(Path(notebook), error)) from None
+    except Exception as error:  # timeouts, dead kernels
+        raise NotebookFailed(f"notebook {Path(notebook).name} failed: {error}") from None
+    _hide_injected_parameters(Path(target))
+
+
+FAILED_EXIT = 3  # the exit status of ``--execute-one`` when the notebook raised
+
+
+def _start_one(notebook, target, parameters, timeout):
+    """Start ``_execute_one`` in a process of its own (``--execute-one``); returns the Popen."""
+    job = json.dumps({"notebook": str(notebook), "target": str(target),
+                      "parameters": parameters or {}, "timeout": timeout})  # fmt: skip
+    out, err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")  # a pipe could fill
+    process = subprocess.Popen(
+        [sys.executable, str(Path(__file__).resolve()), "--execute-one", job],
+        stdout=out,
+        stderr=err,
+        cwd=ROOT,
+    )
+    process.output_files = (out, err)
+    return process
+
+
+def _output_of(process):
+    """What a finished ``_start_one`` process wrote: (stdout, stderr)."""
+    texts = []
+    for stream in process.output_files:
+        stream.seek(0)
+        texts.append(stream.read())
+        stream.close()
+    return texts
+
+
+def _previous_seconds(out_dir, notebook):
+    """How long ``notebook`` took in the build that wrote ``out_dir`` (inf if unknown)."""
+    try:
+        metadata = json.loads((Path(out_dir) / Path(notebook).name).read_text())["metadata"]
+        return float(metadata["papermill"]["duration"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return math.inf
+
+
+def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIMEOUT, quiet=False,
+                      jobs=None):  # fmt: skip
     """Execute notebooks with papermill into ``out_dir``, all or nothing.
 
     Parameters
@@ -100,53 +169,95 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
         Folder for the executed notebooks; replaced only when all succeeded.
     notebooks : list of path, optional
         Default: every ``notebooks/NN_*.ipynb``.
-    parameters : dict, optional
-        Parameters injected into every notebook (papermill's ``-p``).
+    parameters : dict or callable, optional
+        Parameters injected into every notebook (papermill's ``-p``), or a function of
+        the notebook's path that returns its own.
     timeout : int
         Seconds allowed per cell.
+    quiet : bool
+        Do not print each notebook's time.
+    jobs : int, optional
+        Notebooks executed at the same time, each in a process and kernel of its own
+        (default: the machine's cores). The notebooks are independent, so what each
+        computes does not depend on ``jobs``; those that took longest in the build
+        that wrote ``out_dir`` start first. With 1, they run one by one in this process.
 
     Raises
     ------
     NotebookFailed
-        Naming the notebook and the failing cell; ``out_dir`` is left untouched.
+        Naming the notebook and the failing cell; ``out_dir`` is left untouched, and
+        the notebooks still running are stopped.
     """
-    import papermill
-
     notebooks = source_notebooks() if notebooks is None else [Path(p) for p in notebooks]
+    jobs = max(1, int(jobs or os.cpu_count() or 1))
+
+    def given(notebook):
+        return (parameters(notebook) if callable(parameters) else parameters) or {}
+
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
+    headless_before = os.environ.get(HEADLESS)
+    os.environ[HEADLESS] = "1"  # the kernels inherit it: no progress bar in a built page
     try:
-        for notebook in notebooks:
-            started = time.perf_counter()
-            target = staging / notebook.name
-            try:
-                papermill.execute_notebook(
-                    str(notebook),
-                    str(target),
-                    parameters=parameters or {},
-                    kernel_name="python3",
-                    cwd=str(notebook.parent),
-                    execution_timeout=timeout,
-                    progress_bar=False,
-                    log_output=False,
-                )
-            except papermill.PapermillExecutionError as error:
-                raise NotebookFailed(_failure_message(notebook, error)) from None
-            except Exception as error:  # timeouts, dead kernels
-                raise NotebookFailed(f"notebook {notebook.name} failed: {error}") from None
-            _hide_injected_parameters(target)
-            if not quiet:
-                print(
-                    f"executed {notebook.name} in {time.perf_counter() - started:.1f} s",
-                    flush=True,
-                )
+        if jobs == 1 or len(notebooks) == 1:
+            for notebook in notebooks:
+                started = time.perf_counter()
+                _execute_one(notebook, staging / notebook.name, given(notebook), timeout)
+                if not quiet:
+                    print(f"executed {notebook.name} in {time.perf_counter() - started:.1f} s",
+                          flush=True)  # fmt: skip
+        else:
+            _execute_parallel(notebooks, staging, given, timeout, quiet, jobs, out_dir)
         if out_dir.exists():
             shutil.rmtree(out_dir)
         staging.rename(out_dir)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+        if headless_before is None:
+            os.environ.pop(HEADLESS, None)
+        else:
+            os.environ[HEADLESS] = headless_before
     return sorted(out_dir.glob("*.ipynb"))
+
+
+def _execute_parallel(notebooks, staging, given, timeout, quiet, jobs, previous):
+    """Run ``jobs`` notebooks at a time (``--execute-one`` processes), the longest first."""
+    waiting = sorted(notebooks, key=lambda nb: -_previous_seconds(previous, nb))
+    running = {}  # Popen -> (notebook, start time)
+    try:
+        while waiting or running:
+            while waiting and len(running) < jobs:
+                notebook = waiting.pop(0)
+                process = _start_one(notebook, staging / notebook.name, given(notebook), timeout)
+                running[process] = (notebook, time.perf_counter())
+            time.sleep(0.1)
+            for process in [p for p in running if p.poll() is not None]:
+                notebook, started = running.pop(process)
+                out, err = _output_of(process)
+                if process.returncode == FAILED_EXIT:
+                    raise NotebookFailed(out.strip().splitlines()[-1])
+                if process.returncode != 0:
+                    raise NotebookFailed(f"notebook {notebook.name} failed: {err.strip()[-2000:]}")
+                if not quiet:
+                    print(f"executed {notebook.name} in {time.perf_counter() - started:.1f} s",
+                          flush=True)  # fmt: skip
+    finally:
+        for process in running:
+            process.kill()
+            process.wait()
+            _output_of(process)
+
+
+def _execute_one_main(job):
+    """``--execute-one``: run one notebook; a failure is printed and exits with FAILED_EXIT."""
+    job = json.loads(job)
+    try:
+        _execute_one(Path(job["notebook"]), Path(job["target"]), job["parameters"], job["timeout"])
+    except NotebookFailed as error:
+        print(error, flush=True)
+        return FAILED_EXIT
+    return 0
 
 
 def build_site(source_dir, html_dir, config=CONFIG):
@@ -239,16 +350,20 @@ SYSTEM_RESULTS = [
 ]  # fmt: skip
 
 
-def _glued_values(notebook):
-    """The values glued in an executed notebook, by name (text/plain, evaluated)."""
+def glued_values(notebook):
+    """The values glued in an executed notebook, by name.
+
+    Numbers and strings are evaluated from their ``text/plain`` form; a glued table or
+    figure is kept as its text.
+    """
     import ast
 
     values = {}
     for cell in json.loads(Path(notebook).read_text())["cells"]:
         for output in cell.get("outputs", []):
             scrap = output.get("metadata", {}).get("scrapbook")
-            if scrap:
-                text = output["data"][scrap["mime_prefix"] + "text/plain"]
+            text = output["data"].get(scrap["mime_prefix"] + "text/plain") if scrap else None
+            if text is not None:
                 try:
                     values[scrap["name"]] = ast.literal_eval(text)
                 except (ValueError, SyntaxError):
@@ -272,7 +387,7 @@ def system_results_page(executed, path):
     for label, chapter, name, spec, unit in SYSTEM_RESULTS:
         if chapter not in values:
             notebook = Path(executed) / f"{chapter}.ipynb"
-            values[chapter] = _glued_values(notebook) if notebook.exists() else {}
+            values[chapter] = glued_values(notebook) if notebook.exists() else {}
         value = values[chapter].get(name)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             continue
@@ -318,14 +433,14 @@ def _mark_intro(source, path):
     intro.write_text(title + note + rest)
 
 
-def build_for_parameters(path, target=None, chapter_parameters=None):
+def build_for_parameters(path, target=None, chapter_parameters=None, jobs=None):
     """Execute every notebook for the system in the YAML file ``path`` and build its own site.
 
     The executed notebooks go to ``target/executed`` and the site to ``target/html``
     (default ``_build/params/<file stem>``). Returns the site's index page. The default
     book is not touched. ``chapter_parameters`` (by notebook stem) adds parameters of a
     chapter's own, such as a smaller budget for its searches (the tests use it; ``make
-    book PARAMS=...`` passes the system only).
+    book PARAMS=...`` passes the system only). ``jobs`` is that of :func:`execute_notebooks`.
     """
     from bva_lib.studies.structure import load_structure
 
@@ -338,23 +453,14 @@ def build_for_parameters(path, target=None, chapter_parameters=None):
         shutil.copytree(BOOK, source, ignore=shutil.ignore_patterns("executed", ".*"))
         _vendor_assets().vendor(source)  # fail early, before the notebooks run
         executed = target / "executed"
-        staging = Path(tempfile.mkdtemp(prefix=".executed-", dir=target))
-        try:
-            for notebook in source_notebooks():
-                execute_notebooks(
-                    staging / notebook.stem,
-                    notebooks=[notebook],
-                    parameters=notebook_parameters(notebook, system)
-                    | (chapter_parameters or {}).get(notebook.stem, {}),
-                )
-            if executed.exists():
-                shutil.rmtree(executed)
-            executed.mkdir()
-            for folder in staging.iterdir():
-                for item in folder.iterdir():
-                    item.rename(executed / item.name)
-        finally:
-            shutil.rmtree(staging, ignore_errors=True)
+        execute_notebooks(
+            executed,
+            parameters=lambda notebook: (
+                notebook_parameters(notebook, system)
+                | (chapter_parameters or {}).get(notebook.stem, {})
+            ),
+            jobs=jobs,
+        )
         shutil.copytree(executed, source / "executed")
         (source / "results.md").write_text(system_results_page(source / "executed", path))
         _mark_intro(source, path)
@@ -370,10 +476,14 @@ def main(argv=None):
     parser.add_argument("--timeout", type=int, default=CELL_TIMEOUT, help="seconds per cell")
     parser.add_argument("--execute-only", action="store_true", help="do not build the HTML")
     parser.add_argument("--params", help="YAML file: build the whole book for that system")
+    parser.add_argument("--jobs", type=int, help="notebooks executed at once (default: cores)")
+    parser.add_argument("--execute-one", help=argparse.SUPPRESS)  # a worker of --jobs
     args = parser.parse_args(argv)
+    if args.execute_one:
+        return _execute_one_main(args.execute_one)
     if args.params:
         try:
-            index = build_for_parameters(args.params)
+            index = build_for_parameters(args.params, jobs=args.jobs)
         except (ValueError, OSError) as error:
             print(f"make book: {error}; no notebook was run", file=sys.stderr)
             return 2
@@ -385,7 +495,7 @@ def main(argv=None):
     try:
         if not args.execute_only:
             _vendor_assets().vendor(BOOK)  # fail early, before the notebooks run
-        execute_notebooks(args.executed, timeout=args.timeout)
+        execute_notebooks(args.executed, timeout=args.timeout, jobs=args.jobs)
     except RuntimeError as error:  # NotebookFailed, or vendoring
         print(f"make book: {error}; nothing from this run was published", file=sys.stderr)
         return 1

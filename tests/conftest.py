@@ -34,11 +34,21 @@ def explore_script():
 
 
 @pytest.fixture(scope="session")
-def executed_notebooks(tmp_path_factory, build_book):
-    """Every notebook executed once by papermill with its default parameters."""
+def executed_notebooks(tmp_path_factory):
+    """Every notebook executed once by papermill with its default parameters.
+
+    In the background from the start of the session (``other_books``); one folder.
+    """
+    import other_books
+
+    executed, errors = other_books.result("paper")
+    if errors:
+        raise RuntimeError("; ".join(errors.values()))
     out_dir = tmp_path_factory.mktemp("book") / "executed"
-    paths = build_book.execute_notebooks(out_dir, quiet=True)
-    return {path.stem: path for path in paths}
+    out_dir.mkdir()
+    for path in executed.values():
+        shutil.copy(path, out_dir / path.name)
+    return {stem: out_dir / path.name for stem, path in executed.items()}
 
 
 @pytest.fixture(scope="session")
@@ -51,18 +61,29 @@ def built_site(tmp_path_factory, build_book, executed_notebooks):
     return index.parent
 
 
-def pytest_collection_finish(session):
-    """Start the books for other systems in the background once their tests are collected.
+BOOK_FIXTURES = {"executed_notebooks", "built_site", "site", "books"}
+"""Fixtures that wait for a book from the background (``other_books``)."""
 
-    See ``other_books``: they then run while the paper's book is executed.
+
+def pytest_collection_modifyitems(session, config, items):
+    """Run the tests that read a book last: the library tests run while the books execute."""
+    items.sort(key=lambda item: bool(BOOK_FIXTURES & set(getattr(item, "fixturenames", ()))))
+
+
+def pytest_collection_finish(session):
+    """Start the books the collected tests read, in the background (``other_books``).
+
+    They then execute while the library tests run.
     """
     if session.config.option.collectonly:
         return
     import other_books
 
+    fixtures = set().union(*(getattr(item, "fixturenames", ()) for item in session.items))
     files = {item.path.name for item in session.items}
     other_books.start(
-        site=bool(files & {"test_params_build.py", "test_family_books.py"}),
+        paper=bool(fixtures & {"executed_notebooks", "built_site"}),
+        site="site" in fixtures or "test_family_books.py" in files,
         family="test_family_books.py" in files,
     )
 

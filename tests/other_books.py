@@ -1,12 +1,14 @@
-"""The book for systems other than the paper's, executed on local processes in the background.
+"""The books the tests read, executed on two local processes in the background.
 
-Executing a book keeps one core busy for minutes, and the paper's own book (executed by
-the session fixture ``executed_notebooks``) uses one. So that the suite fits its time
-budget on a two-core machine, ``conftest.pytest_collection_finish`` starts the books for
-the other systems (one complete site by ``make book PARAMS=...``'s route,
-``test_params_build.py``, and the chapters for more of the family,
-``test_family_books.py``) on two worker processes as soon as the tests
-that need them are collected; the tests then wait for their results with :func:`result`.
+Executing a book keeps one core busy for minutes. So that the suite fits its time budget
+on a two-core machine, ``conftest.pytest_collection_finish`` submits every notebook the
+collected tests need to two worker processes as soon as the tests are collected: the
+paper's own book (``conftest.executed_notebooks``), one complete site by ``make book
+PARAMS=...``'s route (``test_params_build.py``) and the chapters for more of the family
+(``test_family_books.py``). Each notebook is a task of its own, the longest first
+(:data:`SECONDS`), so the two cores stay busy; ``conftest`` runs the library tests in the
+meantime and the tests that read a book last. A test waits for its book with
+:func:`result`.
 """
 
 import multiprocessing
@@ -52,35 +54,40 @@ def build_site():
     """
     target = Path(tempfile.mkdtemp(prefix="bva-site-"))
     build_book = load_script("build_book")
-    index = build_book.build_for_parameters(SITE, target=target, chapter_parameters=LIGHTER)
+    index = build_book.build_for_parameters(SITE, target=target, chapter_parameters=LIGHTER,
+                                            jobs=1)  # fmt: skip
     return index.parent
 
 
-def execute_family_book(name):
-    """Execute chapters 02-11 for ``examples/family/<name>.yaml``.
+def execute_chapter(notebook, system=None, parameters=None, prefix="bva-"):
+    """Execute one notebook (papermill, as the book's build does) into a folder of its own.
 
-    Chapter 01 derives the equations and takes no system. Returns
-    ``(executed, errors)``: the executed notebooks' paths and the failures' messages, by
-    notebook stem.
+    ``system`` is a structure's system (``load_structure``), or None for the paper's.
+    Returns ``(path, None)``, or ``(None, message)`` when it failed (the message names the
+    cell; an exception of the build script would not survive the trip from a worker).
     """
-    from bva_lib.studies.structure import load_structure
-
     build_book = load_script("build_book")
-    system, _ = load_structure(FAMILY / f"{name}.yaml")
-    folder = Path(tempfile.mkdtemp(prefix=f"bva-{name}-"))
-    executed, errors = {}, {}
-    for notebook in build_book.source_notebooks()[1:]:
-        parameters = build_book.notebook_parameters(notebook, system)
-        parameters |= LIGHTER.get(notebook.stem, {})
-        try:
-            (path,) = build_book.execute_notebooks(
-                folder / notebook.stem, notebooks=[notebook], parameters=parameters, quiet=True
-            )
-        except build_book.NotebookFailed as error:
-            errors[notebook.stem] = str(error)
-        else:
-            executed[notebook.stem] = path
-    return executed, errors
+    notebook = Path(notebook)
+    given = {} if system is None else build_book.notebook_parameters(notebook, system)
+    folder = Path(tempfile.mkdtemp(prefix=f"{prefix}{notebook.stem}-"))
+    try:
+        (path,) = build_book.execute_notebooks(
+            folder / "executed", notebooks=[notebook], parameters=given | (parameters or {}),
+            quiet=True, jobs=1,
+        )  # fmt: skip
+    except build_book.NotebookFailed as error:
+        return None, str(error)
+    return path, None
+
+
+def family_chapters():
+    """The chapters of a family book: 02-11 (chapter 01 derives the equations, no system)."""
+    return load_script("build_book").source_notebooks()[1:]
+
+
+SECONDS = {"08": 120, "07": 45, "09": 25, "11": 20, "01": 13, "06": 6}
+"""Seconds a chapter of the paper's book takes on the two-core machine (measured; the
+others take about 4 s), to start the longest first."""
 
 
 LOG = Path(tempfile.gettempdir()) / "bva-other-books.log"
@@ -94,27 +101,77 @@ def _quiet_worker():
     os.dup2(log, 2)
 
 
-def start(site=False, family=False):
-    """Submit the books the collected tests need; the longest first."""
+def start(paper=False, site=False, family=False):
+    """Submit the notebooks the collected tests need: the longest first."""
     global _pool
-    jobs = {}
+    build_book = load_script("build_book")
+    tasks = []  # (seconds, key, function, arguments)
+    if paper:
+        for notebook in build_book.source_notebooks():
+            seconds = SECONDS.get(notebook.stem[:2], 4)
+            tasks.append((seconds, ("paper", notebook.stem), execute_chapter, (notebook,)))
     if site:
-        jobs["site"] = (build_site,)
+        tasks.append((200, "site", build_site, ()))
     if family:
-        jobs |= {name: (execute_family_book, name) for name in FAMILY_SYSTEMS}
-    if not jobs:
+        from bva_lib.studies.structure import load_structure
+
+        for name in FAMILY_SYSTEMS:
+            system, _ = load_structure(FAMILY / f"{name}.yaml")
+            for notebook in family_chapters():
+                arguments = (notebook, system, LIGHTER.get(notebook.stem), f"bva-{name}-")
+                seconds = SECONDS.get(notebook.stem[:2], 4) / 3  # smaller budgets
+                tasks.append((seconds, (name, notebook.stem), execute_chapter, arguments))
+    if not tasks:
         return
     context = multiprocessing.get_context("spawn")
     _pool = ProcessPoolExecutor(max_workers=2, mp_context=context, initializer=_quiet_worker)
-    for key, (function, *arguments) in jobs.items():
+    for _, key, function, arguments in sorted(tasks, key=lambda task: -task[0]):
         _futures[key] = _pool.submit(function, *arguments)
 
 
+def _chapters(name, notebooks):
+    """``(executed, errors)`` of the book ``name``: paths and failure messages by stem."""
+    executed, errors = {}, {}
+    for notebook in notebooks:
+        key = (name, notebook.stem)
+        if key not in _futures:  # not started (the test was run alone): run it here
+            system = None
+            if name != "paper":
+                from bva_lib.studies.structure import load_structure
+
+                system, _ = load_structure(FAMILY / f"{name}.yaml")
+            arguments = (notebook, system, LIGHTER.get(notebook.stem) if system else None)
+            _futures[key] = _done(execute_chapter, *arguments)
+        path, error = _futures[key].result()
+        if error is None:
+            executed[notebook.stem] = path
+        else:
+            errors[notebook.stem] = error
+    return executed, errors
+
+
+def _done(function, *arguments):
+    """A finished future of ``function(*arguments)`` computed here."""
+    from concurrent.futures import Future
+
+    future = Future()
+    future.set_result(function(*arguments))
+    return future
+
+
 def result(key):
-    """The result of a background book; computed here if it was not started."""
-    if key not in _futures:
-        return build_site() if key == "site" else execute_family_book(key)
-    return _futures[key].result()
+    """A background book's result; computed here if it was not started.
+
+    ``"paper"``: ``(executed, errors)`` of the paper's book, every chapter; ``"site"``: the
+    tower's site folder; a family system's name: ``(executed, errors)`` of chapters 02-11.
+    """
+    if key == "paper":
+        return _chapters("paper", load_script("build_book").source_notebooks())
+    if key == "site":
+        if key not in _futures:
+            _futures[key] = _done(build_site)
+        return _futures[key].result()
+    return _chapters(key, family_chapters())
 
 
 def stop():

@@ -22,19 +22,18 @@ absorber, and the friction the harmonic balance reports against a time integrati
 rest.
 """
 
-import ast
-import json
 import math
 import re
-from pathlib import Path
 
 import numpy as np
 import other_books
 import pytest
 from conftest import ROOT, load_script
+from pages import page_faults
 from scipy.optimize import minimize_scalar
 
 FAMILY = ROOT / "examples" / "family"
+glued = load_script("build_book").glued_values
 SYSTEMS = [*other_books.FAMILY_SYSTEMS, "tall_tower_given"]
 
 
@@ -49,36 +48,6 @@ def books():
     stems = [notebook.stem for notebook in load_script("build_book").source_notebooks()[1:]]
     books["tall_tower_given"] = ({stem: executed / f"{stem}.ipynb" for stem in stems}, {})
     return books
-
-
-def glued(path):
-    """Every value glued in an executed notebook, by name."""
-    values = {}
-    for cell in json.loads(Path(path).read_text())["cells"]:
-        for output in cell.get("outputs", []):
-            scrap = output.get("metadata", {}).get("scrapbook")
-            text = output["data"].get(scrap["mime_prefix"] + "text/plain") if scrap else None
-            if text is not None:
-                try:
-                    values[scrap["name"]] = ast.literal_eval(text)
-                except (ValueError, SyntaxError):  # a glued table or figure
-                    values[scrap["name"]] = text
-    return values
-
-
-def texts(path):
-    """Every text a reader sees of an executed notebook: stream, text and glued outputs."""
-    found = []
-    for cell in json.loads(Path(path).read_text())["cells"]:
-        for output in cell.get("outputs", []):
-            if output["output_type"] == "stream":
-                found.append((output["name"], "".join(output["text"])))
-            elif output["output_type"] == "error":
-                found.append(("error", output["ename"]))
-            for key, value in output.get("data", {}).items():
-                if "text/" in key and not key.endswith("html"):
-                    found.append((key, "".join(value)))
-    return found
 
 
 def system_params(name):
@@ -126,15 +95,12 @@ def fixed_points(nu, omega0):
 
 
 @pytest.mark.parametrize("name", SYSTEMS)
-def test_every_chapter_executes_and_prints_no_error_nan_or_warning(books, name):
+def test_every_chapter_executes_and_shows_no_error_nan_warning_or_progress_bar(books, name):
     executed, errors = books[name]
     assert not errors, errors
     assert len(executed) == 10
-    bad = re.compile(r"\bnan\b|\binf\b|Traceback|Warning", re.I)
-    for stem, path in executed.items():
-        for kind, text in texts(path):
-            assert kind not in ("stderr", "error"), (stem, text[:300])
-            assert not bad.search(text), (stem, text[:300])
+    faults = [fault for path in executed.values() for fault in page_faults(path)]
+    assert not faults, faults
 
 
 @pytest.mark.parametrize("name", SYSTEMS)
@@ -224,8 +190,7 @@ def test_a_tuning_step_without_a_solution_is_said_in_words(tmp_path):
     assert "rbar_opt" not in values and "n_eta_opt" not in values
     for key in ("step1_outcome", "step2_outcome"):
         assert "no solution" in values[key] and "nan" not in values[key], values[key]
-    for kind, text in texts(path):
-        assert kind not in ("stderr", "error") and "nan" not in text, text[:300]
+    assert not page_faults(path), page_faults(path)
     omega1, omega2 = fixed_points(p.nu, p.omega0)
     scale = p.g / (1.4 * p.omega0**2)
     for rbar in np.geomspace(1e-3 * scale, 1e3 * scale, 2001):

@@ -91,6 +91,22 @@ def test_integrators_scalar_right_hand_side_is_the_model():
         np.testing.assert_allclose(fast, rhs(t[k], y[:, k], OTHER, omega[k]), rtol=1e-13)
 
 
+@pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
+def test_reference_equations_are_the_library_s(params):
+    """The brute-force reference's own equations (tests/reference.py) are the model's."""
+    import math
+
+    from reference import _accelerations
+
+    t, y, omega = random_states(50, seed=5)
+    for k in range(50):
+        mine = _accelerations(t[k], y[:, k], params, omega[k], math.sin, math.cos)
+        library = rhs(t[k], y[:, k], params, omega[k])[[1, 3]]
+        np.testing.assert_allclose(mine, library, rtol=1e-12, atol=1e-12)
+    many = _accelerations(t, y, params, omega, np.sin, np.cos)
+    np.testing.assert_allclose(np.array(many), rhs(t, y, params, omega)[[1, 3]], rtol=1e-12)
+
+
 def test_rhs_is_state_derivative_and_vectorised():
     t, y, omega = random_states(5, seed=4)
     derivative = rhs(t, y, PAPER, omega)

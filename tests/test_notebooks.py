@@ -5,6 +5,7 @@ import re
 from pathlib import Path
 
 import pytest
+from pages import page_faults
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
@@ -79,34 +80,86 @@ def test_notebook_executes_without_errors(executed_notebooks, name):
     assert images, f"{name} draws no figure"
 
 
-def test_failing_notebook_stops_and_publishes_nothing(build_book, tmp_path):
-    failing = tmp_path / "src" / "99_fails.ipynb"
-    failing.parent.mkdir()
-    sources = ["x = 1", "raise RuntimeError('boom')"]
+@pytest.mark.parametrize("name", EXPECTED)
+def test_executed_page_shows_no_warning_error_nan_or_progress_bar(executed_notebooks, name):
+    assert not page_faults(executed_notebooks[name]), page_faults(executed_notebooks[name])
+
+
+def test_page_faults_are_found(tmp_path):
+    """The check above fails on each kind of fault (and passes a clean page)."""
+    clean = {"output_type": "stream", "name": "stdout", "text": ["A1 = 0.4 m\n"]}
+    outputs = {
+        "clean": clean,
+        "stderr": {"output_type": "stream", "name": "stderr", "text": ["oops"]},
+        "warning": {**clean, "text": ["RuntimeWarning: overflow"]},
+        "nan": {**clean, "text": ["mu_max = nan"]},
+        "bar": {"output_type": "display_data", "metadata": {},
+                "data": {"text/plain": "levels:  40%|####      | 2/5 [00:03<00:04, 1.5s/it]"}},
+        "error": {"output_type": "error", "ename": "IndexError", "evalue": "x", "traceback": []},
+    }  # fmt: skip
+    for kind, output in outputs.items():
+        notebook = {"cells": [{"cell_type": "code", "outputs": [output]}], "metadata": {}}
+        path = tmp_path / f"{kind}.ipynb"
+        path.write_text(json.dumps(notebook))
+        assert bool(page_faults(path)) == (kind != "clean"), kind
+
+
+def _notebook(path, sources):
+    """Write a notebook of code cells ``sources`` to ``path``."""
     cells = [{"cell_type": "code", "metadata": {}, "source": s, "outputs": []} for s in sources]
     for number, cell in enumerate(cells):
         cell.update(execution_count=None, id=f"cell-{number}")
-    failing.write_text(
-        json.dumps(
-            {
-                "cells": cells,
-                "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3"}},
-                "nbformat": 4,
-                "nbformat_minor": 5,
-            }
-        )
-    )
+    path.parent.mkdir(exist_ok=True)
+    kernel = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    metadata = {"kernelspec": kernel}
+    path.write_text(json.dumps({"cells": cells, "metadata": metadata, "nbformat": 4,
+                                "nbformat_minor": 5}))  # fmt: skip
+    return path
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_failing_notebook_stops_and_publishes_nothing(build_book, tmp_path, jobs):
+    """One by one and two at a time: the failure names its cell, the other one is stopped."""
+    import time
+
+    boom = ["x = 1", "raise RuntimeError('boom')"]
+    failing = _notebook(tmp_path / "src" / "99_fails.ipynb", boom)
+    slow = _notebook(tmp_path / "src" / "98_slow.ipynb", ["import time", "time.sleep(120)"])
     before = failing.read_text()
     out_dir = tmp_path / "executed"
     out_dir.mkdir()
     (out_dir / "previous.ipynb").write_text("{}")
+    notebooks = [failing] if jobs == 1 else [slow, failing]
+    started = time.perf_counter()
     with pytest.raises(build_book.NotebookFailed) as error:
-        build_book.execute_notebooks(out_dir, notebooks=[failing], quiet=True)
+        build_book.execute_notebooks(out_dir, notebooks=notebooks, quiet=True, jobs=jobs)
+    assert time.perf_counter() - started < 60  # the slow one did not run to its end
     message = str(error.value)
     assert "99_fails.ipynb" in message and "cell 1" in message and "boom" in message
     assert sorted(p.name for p in out_dir.iterdir()) == ["previous.ipynb"]
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".executed")]
     assert failing.read_text() == before  # the source is never written to
+
+
+def test_notebooks_run_two_at_a_time_get_their_own_parameters_and_no_progress_bars(
+    build_book, tmp_path
+):
+    sources = ["import os", "print(os.environ.get('BVA_HEADLESS'), x)"]
+    folder = tmp_path / "src"
+    notebooks = [_notebook(folder / f"0{k}_n.ipynb", ["x = 0", *sources]) for k in (1, 2, 3)]
+    for notebook in notebooks:
+        cells = json.loads(notebook.read_text())
+        cells["cells"][0]["metadata"]["tags"] = ["parameters"]
+        notebook.write_text(json.dumps(cells))
+    paths = build_book.execute_notebooks(
+        tmp_path / "out", notebooks=notebooks, quiet=True, jobs=2,
+        parameters=lambda notebook: {"x": int(notebook.name[1])},
+    )  # fmt: skip
+    printed = [
+        "".join(o["text"]) for path in paths for c in load(path)["cells"]
+        for o in c.get("outputs", []) if o.get("name") == "stdout"
+    ]  # fmt: skip
+    assert printed == ["1 1\n", "1 2\n", "1 3\n"]  # headless, each its own parameters
 
 
 def test_injected_parameters_run_and_are_collapsed(build_book, tmp_path):
@@ -202,19 +255,9 @@ def test_paper_figures_are_numbered_captions(built_site, paper_figure, name):
     ), texts
 
 
-def _glued(notebook, key):
-    """The value glued as ``key`` in an executed notebook (text/plain, evaluated)."""
-    import ast
-
-    for cell in load(notebook)["cells"]:
-        for output in cell.get("outputs", []):
-            scrapbook = output.get("metadata", {}).get("scrapbook", {})
-            if scrapbook.get("name") == key:
-                return ast.literal_eval(output["data"][scrapbook["mime_prefix"] + "text/plain"])
-    raise KeyError(key)
-
-
-def test_results_page_lists_every_paper_value_with_glued_numbers(built_site, executed_notebooks):
+def test_results_page_lists_every_paper_value_with_glued_numbers(
+    built_site, executed_notebooks, build_book
+):
     from bva_lib.faces.paper import PAPER_VALUES
 
     source = (ROOT / "book" / "results.md").read_text()
@@ -229,11 +272,12 @@ def test_results_page_lists_every_paper_value_with_glued_numbers(built_site, exe
     ours = [(d, n, f) for d, n, f in pasted if not n.endswith(("_diff", "_agrees"))]
     assert len(ours) == len(rows) == len(PAPER_VALUES) + 2
     for doc, name, fmt in ours:
-        value = _glued(executed_notebooks[doc], name)
+        glued = build_book.glued_values(executed_notebooks[doc])
+        value = glued[name]
         key = name.split("_", 1)[1]
-        diff = _glued(executed_notebooks[doc], f"{name}_diff")
+        diff = glued[f"{name}_diff"]
         assert diff == pytest.approx((value - PAPER_VALUES[key].value) / PAPER_VALUES[key].value)
-        agrees = _glued(executed_notebooks[doc], f"{name}_agrees")
+        agrees = glued[f"{name}_agrees"]
         assert agrees == (
             "yes"
             if abs(value - PAPER_VALUES[key].value)

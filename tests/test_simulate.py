@@ -46,7 +46,8 @@ def test_paper_friction_at_omega2(paper_steady):
 
 @pytest.mark.parametrize(
     ("params", "omega"),
-    [(PAPER, 1.1), (PAPER, OMEGA2), (OTHER, 2.3)],  # below, at and above the resonances
+    # below, at and above the resonances (the brute-force runs of test_periodic.py, kept)
+    [(PAPER, 1.1), (PAPER, OMEGA2), (OTHER, 2.5)],
 )
 @pytest.mark.slow
 def test_steady_state_agrees_with_brute_force(params, omega):
@@ -60,7 +61,7 @@ def test_steady_state_agrees_with_brute_force(params, omega):
 
 @pytest.mark.slow
 def test_sweep_is_the_steady_states_and_matches_brute_force():
-    omega = np.array([1.8, 2.1, 2.4])
+    omega = np.array([1.8, 2.15, 2.5])  # those of test_periodic.py: its brute-force runs are kept
     sweep = steady_state_sweep(OTHER, omega)
     assert sweep.valid.all() and sweep.converged.all()
     for i, w in enumerate(omega):

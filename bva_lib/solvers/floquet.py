@@ -10,18 +10,24 @@ and the multipliers are its eigenvalues; the periodic orbit the system was
 linearised about is asymptotically stable when all lie inside the unit circle.
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FloquetResult", "monodromy", "floquet", "expm_stack"]
+__all__ = [
+    "FloquetResult",
+    "monodromy",
+    "monodromy_batch",
+    "floquet",
+    "floquet_batch",
+    "expm_stack",
+]
 
 
 def expm_stack(a, terms=12):
     """Matrix exponentials of a stack of small matrices, by scaling, Taylor series and squaring.
 
-    The stack is scaled by 2^-s so that its largest row-sum norm is at most 1/4, the
+    Each matrix is scaled by 2^-s so that its row-sum norm is at most 1/4, the
     exponential is summed to ``terms`` Taylor terms (Horner's scheme, truncation error
     below 1e-16 there) and squared s times. A test checks it against
     :func:`scipy.linalg.expm`. Measured on the 64 4x4 Magnus steps of one orbit it takes
@@ -40,15 +46,17 @@ def expm_stack(a, terms=12):
     ndarray, shape (..., m, m)
     """
     a = np.asarray(a, dtype=float)
-    norm = float(np.max(np.abs(a).sum(axis=-1))) if a.size else 0.0
-    squarings = max(0, math.ceil(math.log2(norm / 0.25))) if norm > 0.25 else 0
-    a = a / 2**squarings
+    norm = np.abs(a).sum(axis=-1).max(axis=-1, initial=0.0)  # per matrix
+    with np.errstate(divide="ignore", invalid="ignore"):
+        squarings = np.where(np.isfinite(norm) & (norm > 0.25),
+                             np.ceil(np.log2(norm / 0.25)), 0).astype(int)  # fmt: skip
+    a = a / (2.0**squarings)[..., None, None]
     eye = np.eye(a.shape[-1])
     result = np.broadcast_to(eye, a.shape).copy()
     for k in range(terms, 0, -1):  # Horner: I + a/1 (I + a/2 (I + ...))
         result = eye + (a @ result) / k
-    for _ in range(squarings):
-        result = result @ result
+    for done in range(int(squarings.max(initial=0))):
+        result = np.where((squarings > done)[..., None, None], result @ result, result)
     return result
 
 
@@ -96,17 +104,39 @@ def monodromy(generator, period, steps=64):
     -------
     ndarray, shape (m, m)
     """
-    h = period / steps
+    return monodromy_batch(lambda t: generator(t[0])[None], [period], steps)[0]
+
+
+def monodromy_batch(generator, period, steps=64):
+    """:func:`monodromy` of b systems at once, each over its own period.
+
+    Parameters
+    ----------
+    generator : callable
+        ``generator(t)`` for times ``t`` (shape (b, k), s; row i for system i) returns
+        A at those times, shape (b, k, m, m).
+    period : array_like, shape (b,)
+        The periods, s.
+    steps : int
+        Magnus steps per period.
+
+    Returns
+    -------
+    ndarray, shape (b, m, m)
+    """
+    h = np.asarray(period, dtype=float)[:, None] / steps  # (b, 1)
     mid = h * (np.arange(steps) + 0.5)
     offset = h / (2 * np.sqrt(3))
     a1, a2 = generator(mid - offset), generator(mid + offset)
     commutator = a2 @ a1 - a1 @ a2
+    h = h[:, :, None, None]
     factors = expm_stack(h / 2 * (a1 + a2) + np.sqrt(3) * h**2 / 12 * commutator)
-    while len(factors) > 1:  # ordered product, later steps on the left
-        if len(factors) % 2:
-            factors = np.concatenate([factors, np.eye(factors.shape[-1])[None]])
-        factors = factors[1::2] @ factors[0::2]
-    return factors[0]
+    while factors.shape[1] > 1:  # ordered product, later steps on the left
+        if factors.shape[1] % 2:
+            eye = np.broadcast_to(np.eye(factors.shape[-1]), factors[:, :1].shape)
+            factors = np.concatenate([factors, eye], axis=1)
+        factors = factors[:, 1::2] @ factors[:, 0::2]
+    return factors[:, 0]
 
 
 def floquet(generator, period, steps=64):
@@ -118,13 +148,30 @@ def floquet(generator, period, steps=64):
     -------
     FloquetResult
     """
-    phi = monodromy(generator, period, steps)
-    if not np.all(np.isfinite(phi)):
-        nan = np.full(phi.shape[0], np.nan + 0j)
-        return FloquetResult(nan, False, "not_finite", "the monodromy matrix is not finite")
-    multipliers = np.linalg.eigvals(phi)
-    largest = float(np.max(np.abs(multipliers)))
-    stable = largest < 1.0
-    word = "stable" if stable else "unstable"
-    return FloquetResult(multipliers, bool(stable), "ok",
-                         f"{word}: largest Floquet multiplier modulus {largest:.6g}")  # fmt: skip
+    return floquet_batch(lambda t: generator(t[0])[None], [period], steps)[0]
+
+
+def floquet_batch(generator, period, steps=64):
+    """:func:`floquet` of b systems at once; parameters are those of :func:`monodromy_batch`.
+
+    Returns
+    -------
+    list of FloquetResult
+    """
+    phi = monodromy_batch(generator, period, steps)
+    finite = np.all(np.isfinite(phi), axis=(1, 2))
+    multipliers = np.full(phi.shape[:2], np.nan + 0j)
+    if finite.any():
+        multipliers[finite] = np.linalg.eigvals(phi[finite])
+    results = []
+    for ok, values in zip(finite, multipliers, strict=True):
+        if not ok:
+            results.append(FloquetResult(values, False, "not_finite",
+                                         "the monodromy matrix is not finite"))  # fmt: skip
+            continue
+        largest = float(np.max(np.abs(values)))
+        stable = largest < 1.0
+        word = "stable" if stable else "unstable"
+        message = f"{word}: largest Floquet multiplier modulus {largest:.6g}"
+        results.append(FloquetResult(values, bool(stable), "ok", message))
+    return results

@@ -17,7 +17,7 @@ separates its residual from its path following the same way.
 
 import numpy as np
 
-from .newton import newton
+from .newton import newton_batch
 
 __all__ = ["HarmonicBalance"]
 
@@ -82,8 +82,12 @@ class HarmonicBalance:
         return out
 
     def coefficients(self, z):
-        """The unknowns as an (n, 2 H + 1) array: one row of coefficients per coordinate."""
-        return np.asarray(z, dtype=float).reshape(self.n_dof, self.nc)
+        """The unknowns as an (n, 2 H + 1) array: one row of coefficients per coordinate.
+
+        A stack of unknowns (..., n (2H+1)) gives (..., n, 2 H + 1).
+        """
+        z = np.asarray(z, dtype=float)
+        return z.reshape(z.shape[:-1] + (self.n_dof, self.nc))
 
     def signals(self, z, omega, tau=None):
         """q, q' and q'' (time derivatives) at phases ``tau`` (default the AFT phases).
@@ -92,13 +96,32 @@ class HarmonicBalance:
         -------
         q, qd, qdd : ndarray, shape (n, len(tau))
         """
-        c = self.coefficients(z)
+        phases = None if tau is None else np.asarray(tau, dtype=float)[None]
+        q, qd, qdd = self.signals_batch(np.asarray(z)[None], [omega], phases)
+        return q[:, 0], qd[:, 0], qdd[:, 0]
+
+    def signals_batch(self, z, omega, tau=None):
+        """:meth:`signals` of a stack of orbits: ``z`` (b, n (2H+1)), ``omega`` (b,).
+
+        ``tau`` is None (the AFT phases), one set of phases (k,) for all, or (b, k).
+
+        Returns
+        -------
+        q, qd, qdd : ndarray, shape (n, b, k)
+        """
+        c = self.coefficients(z)  # (b, n, nc)
+        omega = np.asarray(omega, dtype=float)[None, :, None]
         if tau is None:
-            E, ED, EDD = self._stack
+            stack = self._stack[:, None]  # (3, 1, N, nc): the same phases for every orbit
         else:
             E = self.basis(tau)
-            ED, EDD = E @ self.D, E @ self.D @ self.D
-        return c @ E.T, omega * (c @ ED.T), omega**2 * (c @ EDD.T)
+            stack = np.stack([E, E @ self.D, E @ self.D @ self.D])
+            stack = stack[:, None] if stack.ndim == 3 else stack
+        if stack.shape[1] == 1:  # shared phases
+            q, first, second = (np.einsum("bvc,kc->vbk", c, basis[0]) for basis in stack)
+        else:
+            q, first, second = (np.einsum("bvc,bkc->vbk", c, basis) for basis in stack)
+        return q, omega * first, omega**2 * second
 
     def residual(self, z, omega, jacobian=False):
         """Projected residual R(z, omega); with ``jacobian``, also dR/dz and dR/domega.
@@ -109,22 +132,37 @@ class HarmonicBalance:
         J : ndarray, shape (n (2H+1), n (2H+1)), only with ``jacobian``
         dR : ndarray, shape (n (2H+1),), only with ``jacobian``
         """
-        q, qd, qdd = self.signals(z, omega)
-        r = self._residual(self.tau, q, qd, qdd)  # (N, n)
-        R = (self.P @ r).T.reshape(-1)
+        out = self.residual_batch(np.asarray(z, dtype=float)[None], [omega], jacobian)
+        return out[0] if not jacobian else tuple(part[0] for part in out)
+
+    def residual_batch(self, z, omega, jacobian=False):
+        """:meth:`residual` of a stack of unknowns ``z`` (b, n (2H+1)) at ``omega`` (b,).
+
+        Returns
+        -------
+        R : ndarray, shape (b, n (2H+1))
+        J : ndarray, shape (b, n (2H+1), n (2H+1)), only with ``jacobian``
+        dR : ndarray, shape (b, n (2H+1)), only with ``jacobian``
+        """
+        omega = np.asarray(omega, dtype=float)
+        b = len(omega)
+        q, qd, qdd = self.signals_batch(z, omega)  # (n, b, N)
+        r = self._residual(self.tau, q, qd, qdd)  # (b, N, n)
+        R = (self.P @ r).transpose(0, 2, 1).reshape(b, -1)
         if not jacobian:
             return R
-        dq, dqd, dqdd = self._partials(self.tau, q, qd, qdd)  # (N, n, n) each
-        d = np.stack([dq, dqd, dqdd])  # (order, N, e, v)
-        weights = d * np.array([1.0, omega, omega**2])[:, None, None, None]  # chain rule
-        blocks = self.P @ np.einsum("knev,knc->evnc", weights, self._stack)
-        J = blocks.transpose(0, 2, 1, 3).reshape(self.size, self.size)
+        dq, dqd, dqdd = self._partials(self.tau, q, qd, qdd)  # (b, N, n, n) each
+        chain = np.stack([np.ones_like(omega), omega, omega**2])  # (3, b): d/dz of q, q', q''
+        weights = np.stack([dq, dqd, dqdd]) * chain[:, :, None, None, None]
+        inner = np.einsum("kbnev,knc->bevnc", weights, self._stack, optimize=False)
+        J = (self.P @ inner).transpose(0, 1, 3, 2, 4).reshape(b, self.size, self.size)
         c = self.coefficients(z)
-        first, second = c @ self._stack[1].T, c @ self._stack[2].T  # dq/dtau, d2q/dtau2
-        rate = np.einsum("nev,vn->ne", dqd, first) + 2 * omega * np.einsum(
-            "nev,vn->ne", dqdd, second
+        first = np.einsum("bvc,nc->bvn", c, self._stack[1])  # dq/dtau
+        second = np.einsum("bvc,nc->bvn", c, self._stack[2])  # d2q/dtau2
+        rate = np.einsum("bnev,bvn->bne", dqd, first) + 2 * omega[:, None, None] * np.einsum(
+            "bnev,bvn->bne", dqdd, second
         )
-        dR = (self.P @ rate).T.reshape(-1)
+        dR = (self.P @ rate).transpose(0, 2, 1).reshape(b, -1)
         return R, J, dR
 
     def solve(self, omega, z0, tol=1e-12, max_iter=30):
@@ -136,14 +174,27 @@ class HarmonicBalance:
         -------
         NewtonResult
         """
+        return self.solve_batch([omega], np.asarray(z0, dtype=float)[None], tol, max_iter)[0]
 
-        def fun(z, jacobian):
+    def solve_batch(self, omega, z0, tol=1e-12, max_iter=30):
+        """:meth:`solve` at each frequency of ``omega`` (b,) from the rows of ``z0`` (b, n).
+
+        Each is solved exactly as :meth:`solve` would alone; the batch shares the calls
+        (:func:`~bva_lib.solvers.newton.newton_batch`).
+
+        Returns
+        -------
+        list of NewtonResult
+        """
+        omega = np.asarray(omega, dtype=float)
+
+        def fun(z, rows, jacobian):
             if not jacobian:
-                return self.residual(z, omega)
-            R, J, _ = self.residual(z, omega, jacobian=True)
+                return self.residual_batch(z, omega[rows])
+            R, J, _ = self.residual_batch(z, omega[rows], jacobian=True)
             return R, J
 
-        return newton(fun, z0, tol=tol * self.scale, max_iter=max_iter)
+        return newton_batch(fun, z0, tol=tol * self.scale, max_iter=max_iter)
 
     def continuation_residual(self, u, jacobian=False):
         """R and [dR/dz, dR/domega] at u = (z, omega), the form continuation takes."""
@@ -163,16 +214,28 @@ class HarmonicBalance:
         callable
             ``generator(t)`` for times ``t`` (s), shape (k,), returns (k, 2n, 2n).
         """
+        batch = self.variational_generator_batch(np.asarray(z)[None], [omega])
+        return lambda t: batch(np.asarray(t, dtype=float)[None])[0]
+
+    def variational_generator_batch(self, z, omega):
+        """:meth:`variational_generator` of a stack of orbits ``z`` (b, n), ``omega`` (b,).
+
+        Returns
+        -------
+        callable
+            ``generator(t)`` for times ``t`` (s), shape (b, k), returns (b, k, 2n, 2n).
+        """
         n = self.n_dof
+        omega = np.asarray(omega, dtype=float)
 
         def generator(t):
-            phase = omega * np.asarray(t, dtype=float)
-            q, qd, qdd = self.signals(z, omega, phase)
+            phase = omega[:, None] * np.asarray(t, dtype=float)
+            q, qd, qdd = self.signals_batch(z, omega, phase)
             dq, dqd, dqdd = self._partials(phase, q, qd, qdd)
             blocks = -np.linalg.solve(dqdd, np.concatenate([dq, dqd], axis=-1))
-            a = np.zeros((len(phase), 2 * n, 2 * n))
-            a[:, :n, n:] = np.eye(n)
-            a[:, n:, :] = blocks
+            a = np.zeros(phase.shape + (2 * n, 2 * n))
+            a[..., :n, n:] = np.eye(n)
+            a[..., n:, :] = blocks
             return a
 
         return generator

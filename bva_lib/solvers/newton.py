@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["NewtonResult", "newton"]
+__all__ = ["NewtonResult", "newton", "newton_batch"]
 
 CONVERGED, MAX_ITER, NOT_FINITE, SINGULAR = "converged", "max_iter", "not_finite", "singular"
 
@@ -60,28 +60,93 @@ def newton(fun, x0, *, tol, max_iter=30):
     -------
     NewtonResult
     """
-    x = np.array(x0, dtype=float)
-    residual = np.inf
+
+    def batch(x, rows, jacobian):
+        if not jacobian:
+            return fun(x[0], False)[None]
+        R, J = fun(x[0], True)
+        return R[None], J[None]
+
+    return newton_batch(batch, np.asarray(x0, dtype=float)[None], tol=tol, max_iter=max_iter)[0]
+
+
+def newton_batch(fun, x0, *, tol, max_iter=30):
+    """Solve many independent systems fun_b(x_b) = 0 together, each as :func:`newton` would.
+
+    Every member takes exactly the steps :func:`newton` takes on it alone; the batch
+    only shares the calls (one residual evaluation and one stacked linear solve per
+    step for all members still iterating), which is what makes it fast.
+
+    Parameters
+    ----------
+    fun : callable
+        ``fun(x, rows, jacobian)`` with ``x`` (k, n) the iterates of the members
+        ``rows`` (indices into the batch) returns their residuals (k, n), and with
+        ``jacobian=True`` the pair ``(R, dR/dx)``, (k, n) and (k, n, n).
+    x0 : array_like, shape (b, n)
+        Starting points.
+    tol : float
+        A member has converged when its largest absolute residual is below ``tol``.
+    max_iter : int
+        Most Newton steps per member.
+
+    Returns
+    -------
+    list of NewtonResult
+        One per member, in order.
+    """
+    x = np.array(x0, dtype=float, copy=True)
+    results = [None] * len(x)
+    active = np.arange(len(x))
     for iteration in range(max_iter + 1):
-        value = fun(x, False)
-        residual = float(np.max(np.abs(value))) if np.all(np.isfinite(value)) else np.inf
-        if residual < tol:
-            return NewtonResult(x, CONVERGED, f"converged in {iteration} iterations", iteration,
-                                residual)  # fmt: skip
-        if iteration == max_iter:
+        if not active.size:
             break
-        R, J = fun(x, True)
-        try:
-            x = x - np.linalg.solve(J, R)
-        except np.linalg.LinAlgError:
-            return NewtonResult(x, SINGULAR, "Newton's method: singular Jacobian", iteration,
-                                residual)  # fmt: skip
-        if not np.all(np.isfinite(x)):
-            return NewtonResult(x, NOT_FINITE, "Newton's method: the iterate is not finite",
-                                iteration + 1, np.inf)  # fmt: skip
-    return NewtonResult(
-        x, MAX_ITER,
-        f"Newton's method did not converge in {max_iter} iterations "
-        f"(residual {residual:.2e} > tolerance {tol:.2e})",
-        max_iter, residual,
-    )  # fmt: skip
+        value = fun(x[active], active, False)
+        finite = np.all(np.isfinite(value), axis=1)
+        residual = np.where(finite, np.max(np.abs(np.where(finite[:, None], value, 0)), axis=1),
+                            np.inf)  # fmt: skip
+        done = residual < tol
+        for member, r in zip(active[done], residual[done], strict=True):
+            results[member] = NewtonResult(x[member].copy(), CONVERGED,
+                                           f"converged in {iteration} iterations", iteration,
+                                           float(r))  # fmt: skip
+        active, residual = active[~done], residual[~done]
+        if iteration == max_iter or not active.size:
+            break
+        R, J = fun(x[active], active, True)
+        steps, singular = _solve_each(J, R)
+        for member, r in zip(active[singular], residual[singular], strict=True):
+            results[member] = NewtonResult(x[member].copy(), SINGULAR,
+                                           "Newton's method: singular Jacobian", iteration,
+                                           float(r))  # fmt: skip
+        active, steps, residual = active[~singular], steps[~singular], residual[~singular]
+        x[active] = x[active] - steps
+        bad = ~np.all(np.isfinite(x[active]), axis=1)
+        for member in active[bad]:
+            results[member] = NewtonResult(x[member].copy(), NOT_FINITE,
+                                           "Newton's method: the iterate is not finite",
+                                           iteration + 1, np.inf)  # fmt: skip
+        active, residual = active[~bad], residual[~bad]
+    for member, r in zip(active, residual, strict=True):
+        results[member] = NewtonResult(
+            x[member].copy(), MAX_ITER,
+            f"Newton's method did not converge in {max_iter} iterations "
+            f"(residual {r:.2e} > tolerance {tol:.2e})",
+            max_iter, float(r),
+        )  # fmt: skip
+    return results
+
+
+def _solve_each(J, R):
+    """Solve the stacked systems J_k s_k = R_k; the singular ones are flagged, not solved."""
+    singular = np.zeros(len(R), dtype=bool)
+    try:
+        return np.linalg.solve(J, R[..., None])[..., 0], singular
+    except np.linalg.LinAlgError:
+        steps = np.zeros_like(R)
+        for k in range(len(R)):
+            try:
+                steps[k] = np.linalg.solve(J[k], R[k])
+            except np.linalg.LinAlgError:
+                singular[k] = True
+        return steps, singular

@@ -12,13 +12,12 @@ curve, frequency by frequency, saying why a frequency has no numbers: the ball
 left the model's domain, or a solver failed.
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..solvers.continuation import continuation as follow
-from ..solvers.floquet import floquet
+from ..solvers.floquet import floquet, floquet_batch
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..system import model, validation
 from ..system.contact import required_friction
@@ -133,39 +132,67 @@ class BallHarmonicBalance(HarmonicBalance):
 
     def orbit(self, z, omega):
         """Describe the orbit with coefficients ``z``: extremes, friction, reaction, stability."""
+        return self.orbits(np.asarray(z, dtype=float)[None], [omega])[0]
+
+    def orbits(self, z, omega):
+        """:meth:`orbit` of each row of ``z`` (b, 2 (2H+1)) at ``omega`` (b,), together.
+
+        Returns
+        -------
+        list of PeriodicOrbit
+        """
         p = self.params
-        (x, e), (xd, ed), (xdd, edd) = self.signals(z, omega, self.fine_tau)
+        z = np.asarray(z, dtype=float).reshape(-1, self.size)
+        omega = np.asarray(omega, dtype=float)
+        if not len(omega):
+            return []
+        (x, e), (xd, ed), (xdd, edd) = self.signals_batch(z, omega, self.fine_tau)  # (b, fine)
         normal, _ = model.contact_forces(p, (x, e), (xd, ed), (xdd, edd))
-        eta_max = float(np.max(np.abs(e)))
+        eta_max = np.max(np.abs(e), axis=1)
         normal_min = _refined_min(normal)
-        valid = bool(eta_max < np.pi / 2 and normal_min > 0)
-        mu_max = -_refined_min(-required_friction(p, e, ed, edd)) if valid else math.nan
-        stability = floquet(self.variational_generator(z, omega), 2 * np.pi / omega,
-                            self.magnus_steps)  # fmt: skip
-        return PeriodicOrbit(
-            omega=float(omega),
-            coefficients=self.coefficients(z).copy(),
-            x_amplitude=(-_refined_min(-x) - _refined_min(x)) / 2,
-            eta_amplitude=(-_refined_min(-e) - _refined_min(e)) / 2,
-            eta_max=eta_max,
-            mu_max=float(mu_max),
-            normal_min=normal_min,
-            valid=valid,
-            multipliers=stability.multipliers,
-            stable=stability.stable,
-            residual=float(np.linalg.norm(self.residual(z, omega))),
-        )
+        valid = (eta_max < np.pi / 2) & (normal_min > 0)
+        with np.errstate(invalid="ignore"):
+            mu = required_friction(p, e, ed, edd)
+        mu_max = np.where(valid, -_refined_min(-np.where(valid[:, None], mu, 0.0)), np.nan)
+        x_amplitude = (-_refined_min(-x) - _refined_min(x)) / 2
+        eta_amplitude = (-_refined_min(-e) - _refined_min(e)) / 2
+        generator = self.variational_generator_batch(z, omega)
+        stability = floquet_batch(generator, 2 * np.pi / omega, self.magnus_steps)
+        residuals = np.linalg.norm(self.residual_batch(z, omega), axis=1)
+        coefficients = self.coefficients(z)
+        return [
+            PeriodicOrbit(
+                omega=float(omega[k]),
+                coefficients=coefficients[k].copy(),
+                x_amplitude=float(x_amplitude[k]),
+                eta_amplitude=float(eta_amplitude[k]),
+                eta_max=float(eta_max[k]),
+                mu_max=float(mu_max[k]),
+                normal_min=float(normal_min[k]),
+                valid=bool(valid[k]),
+                multipliers=stability[k].multipliers,
+                stable=stability[k].stable,
+                residual=float(residuals[k]),
+            )  # fmt: skip
+            for k in range(len(omega))
+        ]
 
 
 def _refined_min(values):
-    """Minimum of a smooth periodic sampled signal, refined by a parabola through three samples."""
-    i = int(np.argmin(values))
-    n = len(values)
-    a, b, c = values[(i - 1) % n], values[i], values[(i + 1) % n]
+    """Minimum of a smooth periodic sampled signal, refined by a parabola through three samples.
+
+    ``values`` (n,) gives a float; a stack (b, n) gives the minimum of each row, (b,).
+    """
+    values = np.asarray(values, dtype=float)
+    rows = np.atleast_2d(values)
+    n = rows.shape[1]
+    i = np.argmin(rows, axis=1)
+    pick = np.arange(len(rows))
+    a, b, c = rows[pick, (i - 1) % n], rows[pick, i], rows[pick, (i + 1) % n]
     curvature = a - 2 * b + c
-    if curvature <= 0:
-        return float(b)
-    return float(b - (a - c) ** 2 / (8 * curvature))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        refined = np.where(curvature > 0, b - (a - c) ** 2 / (8 * curvature), b)
+    return float(refined[0]) if values.ndim == 1 else refined
 
 
 @dataclass(frozen=True)
@@ -239,8 +266,7 @@ def branch(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-
     amplitudes = np.full(len(curve.u), np.nan)
     stable = np.zeros(len(curve.u), dtype=bool)
     if describe and curve.status != "start_failed":
-        for i, point in enumerate(curve.u):
-            orbit = hb.orbit(point[:-1], point[-1])
+        for i, orbit in enumerate(hb.orbits(curve.u[:, :-1], curve.u[:, -1])):
             amplitudes[i], stable[i] = orbit.x_amplitude, orbit.stable
     return ResponseBranch(
         omega=curve.parameter, z=curve.z, tangents=curve.tangents, x_amplitude=amplitudes,
@@ -359,23 +385,42 @@ def _hermite_guess(branch, j, omega):
     return (h00 * u0 + h10 * t0 + h01 * u1 + h11 * t1)[:-1]
 
 
-def _orbits_at(hb, curve, omega, max_iter=30):
-    """All solutions of the curve at ``omega``: Newton from each crossing segment.
+def _orbits_on(hb, curve, omega, max_iter=30):
+    """All solutions of the curve at each frequency of ``omega``: Newton from each crossing.
 
-    Returns the orbits and the messages of the Newton solves that failed.
+    Every segment of the curve that crosses a frequency gives a start (cubic Hermite
+    interpolation); all starts are solved together (:meth:`HarmonicBalance.solve_batch`),
+    repeated solutions at a frequency are dropped, and the rest are described together.
+
+    Returns
+    -------
+    orbits : list of list of PeriodicOrbit
+        Per frequency.
+    failures : list of list of str
+        Per frequency, the messages of the Newton solves that failed.
     """
     w = curve.omega
-    found, failures = [], []
-    for j in np.flatnonzero((w[:-1] - omega) * (w[1:] - omega) <= 0):
-        solved = hb.solve(omega, _hermite_guess(curve, j, omega), max_iter=max_iter)
-        if not solved.success:
-            failures.append(solved.message)
-            continue
-        z = solved.x
-        if any(np.max(np.abs(z - other)) < 1e-7 * max(1.0, np.max(np.abs(z))) for other in found):
-            continue
-        found.append(z)
-    return [hb.orbit(z, omega) for z in found], failures
+    starts = [(i, _hermite_guess(curve, j, omega_i)) for i, omega_i in enumerate(omega)
+              for j in np.flatnonzero((w[:-1] - omega_i) * (w[1:] - omega_i) <= 0)]  # fmt: skip
+    failures = [[] for _ in omega]
+    found = [[] for _ in omega]
+    if starts:
+        at = np.array([i for i, _ in starts])
+        solved = hb.solve_batch(omega[at], np.array([z for _, z in starts]), max_iter=max_iter)
+        for i, result in zip(at, solved, strict=True):
+            if not result.success:
+                failures[i].append(result.message)
+                continue
+            z = result.x
+            scale = 1e-7 * max(1.0, np.max(np.abs(z)))
+            if not any(np.max(np.abs(z - other)) < scale for other in found[i]):
+                found[i].append(z)
+    flat = [(i, z) for i in range(len(omega)) for z in found[i]]
+    described = hb.orbits(np.array([z for _, z in flat]), omega[[i for i, _ in flat]])
+    orbits = [[] for _ in omega]
+    for (i, _), orbit in zip(flat, described, strict=True):
+        orbits[i].append(orbit)
+    return orbits, failures
 
 
 def _orbit_status(orbit):
@@ -451,10 +496,12 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
         columns["mu"][i], columns["normal"][i] = source.mu_max, source.normal_min
         status[i], messages[i] = OK, sentence
 
+    if curve.status != "start_failed":
+        orbits_on, failures_on = _orbits_on(hb, curve, omega, max_iter)
+    else:
+        orbits_on, failures_on = [[] for _ in omega], [[curve.message] for _ in omega]
     for i, w in enumerate(omega):
-        orbits, failures = [], [curve.message]
-        if curve.status != "start_failed":
-            orbits, failures = _orbits_at(hb, curve, w, max_iter)
+        orbits, failures = orbits_on[i], failures_on[i]
         all_orbits.append(orbits)
         coexisting[i] = len(orbits) > 1
         candidates = [o for o in orbits if o.stable]

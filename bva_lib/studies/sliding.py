@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..faces.progress import progress as progress_bar
 from ..solvers.integrate import COMPLETED, FAILED, integrate
 from ..solvers.settle import CONVERGED, NOT_CONVERGED, settle
 from ..system import validation
@@ -529,7 +530,7 @@ def sliding_peak_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, progress=False
     kinetic_ratio : float
         mu_k / mu_s, dimensionless, 0 <= kinetic_ratio <= 1. Default 0.8.
     progress : bool
-        Show a progress bar over the coefficients (``tqdm.auto``).
+        Show a progress bar over the coefficients (``tqdm.auto``; none while the book is built).
     **options
         Passed to :func:`steady_state_sliding` (``tol``, ``rtol``, ...).
 
@@ -555,9 +556,7 @@ def sliding_peak_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, progress=False
     mu_k = kinetic_ratio * mu_s
     coefficients = zip(mu_s, mu_k, strict=True)
     if progress:
-        from tqdm.auto import tqdm
-
-        coefficients = tqdm(list(coefficients), desc="friction coefficients")
+        coefficients = progress_bar(list(coefficients), desc="friction coefficients")
     states = [
         [steady_state_sliding(params, w, float(s), float(k), **options) for w in omega]
         for s, k in coefficients
@@ -660,7 +659,7 @@ def sliding_band_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, rolling=None, 
     max_periods : int
         Most periods of each integration (>= ``min_periods``).
     progress : bool
-        Show a progress bar over the coefficients (``tqdm.auto``).
+        Show a progress bar over the coefficients (``tqdm.auto``; none while the book is built).
     **options
         Passed to :func:`steady_state_sliding` (``tol``, ...).
 
@@ -711,9 +710,7 @@ def sliding_band_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, rolling=None, 
     allowed_most = 0
     rows = range(mu_s.size)
     if progress:
-        from tqdm.auto import tqdm
-
-        rows = tqdm(rows, desc="friction coefficients")
+        rows = progress_bar(rows, desc="friction coefficients")
     for i in rows:
         s = float(mu_s[i])
         for j, w in enumerate(omega):

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from ..faces.progress import progress as progress_bar
 from ..solvers.integrate import COMPLETED, FAILED, integrate
 from ..solvers.settle import CONVERGED, NOT_CONVERGED, settle
 from ..system import validation
@@ -522,7 +523,8 @@ def steady_state_sweep(params, omega, *, progress=False, **options):
     omega : array_like
         Forcing frequencies, rad/s.
     progress : bool
-        Show a progress bar (``tqdm.auto``: a widget in Jupyter, text elsewhere).
+        Show a progress bar (``tqdm.auto``: a widget in Jupyter, text elsewhere; none while
+        the book is built).
     **options
         Passed to :func:`steady_state` (``tol``, ``rtol``, ...).
 
@@ -533,9 +535,7 @@ def steady_state_sweep(params, omega, *, progress=False, **options):
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     frequencies = omega
     if progress:
-        from tqdm.auto import tqdm
-
-        frequencies = tqdm(omega, desc="steady states", unit="frequency")
+        frequencies = progress_bar(omega, desc="steady states", unit="frequency")
     states = [steady_state(params, w, **options) for w in frequencies]
 
     def column(name, dtype=float):

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..faces.progress import progress as progress_bar
 from ..system import validation
 from ..system.params import Params
 from .nonlinear_tuning import nonlinear_peak
@@ -118,9 +119,7 @@ def design_map(params, nu, detuning, force_g, *, band=(0.8, 1.25), n_omega=41, e
     try:
         futures = [pool.submit(_peak_at, task) for task in tasks]
         if progress:
-            from tqdm.auto import tqdm
-
-            futures = tqdm(futures, desc="design map", unit="point")
+            futures = progress_bar(futures, desc="design map", unit="point")
         peaks = np.array([future.result() for future in futures], dtype=float)
     finally:
         if owned:

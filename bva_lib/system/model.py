@@ -120,6 +120,13 @@ def normal_coefficients(params, q, qd):
     return n0, n1
 
 
+def _rolling(params, mass, row):
+    """The rolling mass matrix from the free one: the spin's share 0.4 rbar added in the
+    ball row (T = -0.4 rbar eta'' moved to the left). Changes ``mass`` in place."""
+    mass[..., :, 1] += SPIN_INERTIA * params.rbar * row
+    return mass
+
+
 def mass_matrix(params, q):
     """Mass matrix M(q) of the rolling model, shape (..., 2, 2).
 
@@ -128,8 +135,7 @@ def mass_matrix(params, q):
     """
     zero = np.zeros_like(np.asarray(q[0], dtype=float))
     mass, _, row = free_equations(params, 0.0, q, (zero, zero), 0.0)
-    mass[..., :, 1] += SPIN_INERTIA * params.rbar * row
-    return mass
+    return _rolling(params, mass, row)
 
 
 def forces(params, t, q, qd, omega):
@@ -140,8 +146,8 @@ def forces(params, t, q, qd, omega):
 def residual(params, t, q, qd, qdd, omega):
     """r = M(q) q'' - f(t, q, q') of the rolling model, shape (..., 2), m/s^2."""
     qdd = np.stack([np.asarray(v, dtype=float) for v in qdd], axis=-1)
-    mass = mass_matrix(params, q)
-    return np.einsum("...ij,...j->...i", mass, qdd) - forces(params, t, q, qd, omega)
+    mass, force, row = free_equations(params, t, q, qd, omega)  # M and f of one evaluation
+    return (_rolling(params, mass, row) @ qdd[..., None])[..., 0] - force
 
 
 def residual_partials(params, t, q, qd, qdd, omega):

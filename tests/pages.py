@@ -1,0 +1,50 @@
+"""What a reader sees of an executed notebook, and the faults no page of the book may show."""
+
+import json
+import re
+from pathlib import Path
+
+# a tqdm bar as text: "desc:  40%|####      | 2/5 [00:03<00:04,  1.50s/it]"
+PROGRESS_BAR = re.compile(r"\d+%\|.*\|\s*\d+/\d+|\bit/s\]|\bs/it\]|\?it/s")
+PROGRESS_MODELS = {"FloatProgressModel", "IntProgressModel"}
+FAULTS = re.compile(r"\bnan\b|\binf\b|Traceback|Warning", re.I)
+
+
+def reader_texts(path):
+    """``(kind, text)`` for every text a reader sees: stream, error, text and glued outputs."""
+    found = []
+    for cell in json.loads(Path(path).read_text())["cells"]:
+        for output in cell.get("outputs", []):
+            if output["output_type"] == "stream":
+                found.append((output["name"], "".join(output["text"])))
+            elif output["output_type"] == "error":
+                found.append(("error", f"{output['ename']}: {output['evalue']}"))
+            for key, value in output.get("data", {}).items():
+                if "text/" in key and not key.endswith("html"):
+                    found.append((key, "".join(value)))
+    return found
+
+
+def page_faults(path):
+    """What must not be in a built page: stderr, errors, warnings, NaN or inf, progress bars.
+
+    Returns
+    -------
+    list of str
+        One line per fault, empty for a clean page.
+    """
+    faults = []
+    for kind, text in reader_texts(path):
+        where = f"{Path(path).stem} ({kind}): {text[:200]!r}"
+        if kind in ("stderr", "error"):
+            faults.append(f"{kind} output in {where}")
+        elif PROGRESS_BAR.search(text):
+            faults.append(f"progress bar in {where}")
+        elif FAULTS.search(text):
+            faults.append(f"{FAULTS.search(text).group(0)} in {where}")
+    widgets = json.loads(Path(path).read_text())["metadata"].get("widgets", {})
+    for state in widgets.values():
+        for model in state.get("state", {}).values():
+            if model.get("model_name") in PROGRESS_MODELS:
+                faults.append(f"progress bar widget in {Path(path).stem}")
+    return faults
