@@ -94,8 +94,11 @@ def _failure_message(notebook, error):
     return f"notebook {notebook.name} failed in {where}: {ename}: {evalue}"
 
 
-def _execute_one(notebook, target, parameters, timeout):
+def _execute_one(notebook, target, parameters, timeout, sockets=None):
     """Execute ``notebook`` with papermill into ``target`` in this process.
+
+    ``sockets`` is the folder for the kernel's sockets (default: a new temporary one,
+    removed at the end).
 
     Raises
     ------
@@ -103,7 +106,13 @@ def _execute_one(notebook, target, parameters, timeout):
         Naming the notebook and the failing cell.
     """
     import papermill
+    from traitlets.config import Config
 
+    # The kernel talks over Unix sockets in a folder of its own, not over TCP ports: kernels
+    # started at the same moment by other processes could otherwise pick the same port.
+    own = sockets is None
+    sockets = Path(tempfile.mkdtemp(prefix="bva-kernel-")) if own else Path(sockets)
+    config = Config({"KernelManager": {"transport": "ipc", "ip": str(sockets / "kernel")}})
     try:
         papermill.execute_notebook(
             str(notebook),
@@ -114,11 +123,15 @@ def _execute_one(notebook, target, parameters, timeout):
             execution_timeout=timeout,
             progress_bar=False,
             log_output=False,
+            config=config,
         )
     except papermill.PapermillExecutionError as error:
         raise NotebookFailed(_failure_message(Path(notebook), error)) from None
     except Exception as error:  # timeouts, dead kernels
         raise NotebookFailed(f"notebook {Path(notebook).name} failed: {error}") from None
+    finally:
+        if own:
+            shutil.rmtree(sockets, ignore_errors=True)
     _hide_injected_parameters(Path(target))
 
 
@@ -127,8 +140,10 @@ FAILED_EXIT = 3  # the exit status of ``--execute-one`` when the notebook raised
 
 def _start_one(notebook, target, parameters, timeout):
     """Start ``_execute_one`` in a process of its own (``--execute-one``); returns the Popen."""
+    sockets = tempfile.mkdtemp(prefix="bva-kernel-")  # removed by _output_of, even if killed
     job = json.dumps({"notebook": str(notebook), "target": str(target),
-                      "parameters": parameters or {}, "timeout": timeout})  # fmt: skip
+                      "parameters": parameters or {}, "timeout": timeout,
+                      "sockets": sockets})  # fmt: skip
     out, err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")  # a pipe could fill
     process = subprocess.Popen(
         [sys.executable, str(Path(__file__).resolve()), "--execute-one", job],
@@ -136,7 +151,7 @@ def _start_one(notebook, target, parameters, timeout):
         stderr=err,
         cwd=ROOT,
     )
-    process.output_files = (out, err)
+    process.output_files, process.sockets = (out, err), sockets
     return process
 
 
@@ -147,6 +162,7 @@ def _output_of(process):
         stream.seek(0)
         texts.append(stream.read())
         stream.close()
+    shutil.rmtree(process.sockets, ignore_errors=True)
     return texts
 
 
@@ -253,7 +269,8 @@ def _execute_one_main(job):
     """``--execute-one``: run one notebook; a failure is printed and exits with FAILED_EXIT."""
     job = json.loads(job)
     try:
-        _execute_one(Path(job["notebook"]), Path(job["target"]), job["parameters"], job["timeout"])
+        _execute_one(Path(job["notebook"]), Path(job["target"]), job["parameters"], job["timeout"],
+                     job["sockets"])  # fmt: skip
     except NotebookFailed as error:
         print(error, flush=True)
         return FAILED_EXIT
