@@ -55,7 +55,7 @@ test: $(PKG_STAMP) browser
 
 # The developer loop: the library tests without those marked slow (pyproject.toml) and
 # without the notebook, book, browser and Voila tests. `make test` is still the suite.
-FAST_IGNORE := $(addprefix --ignore=tests/,test_notebooks.py test_reference.py \
+FAST_IGNORE := $(addprefix --ignore=tests/,test_notebooks.py test_reference.py test_family_books.py \
 	test_browser.py test_voila.py test_params_build.py)
 
 test-fast: $(PKG_STAMP)

@@ -10,7 +10,10 @@ Both run in this process on the same machine, over the same 61 frequencies
   continuation, Floquet stability), all 61 frequencies in one call.
 
 Prints the time per frequency of both, their ratio and the largest relative
-differences in ``x_amplitude`` and ``mu_max``. Run with ``make bench``.
+differences in ``x_amplitude`` and ``mu_max``; and the cost of the planar-stability
+check (the out-of-plane Floquet multipliers of every orbit) as the ratio of
+``frequency_response`` with it to ``frequency_response(..., planar_stability=False)``
+over the same frequencies (target: at most 1.5). Run with ``make bench``.
 """
 
 import platform
@@ -45,12 +48,16 @@ def main():
     print(f"system: the paper's; {omega.size} frequencies, {omega[0]} to {omega[-1]} rad/s\n")
 
     bva_lib.frequency_response(params, omega[:2])  # warm-up: imports, caches
-    runs = []
+    runs, planar_only = [], []
     for _ in range(5):
         start = time.perf_counter()
         response = bva_lib.frequency_response(params, omega)
         runs.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        bva_lib.frequency_response(params, omega, planar_stability=False)
+        planar_only.append(time.perf_counter() - start)
     new_time = min(runs) / omega.size
+    check_cost = min(runs) / min(planar_only)
 
     start = time.perf_counter()
     brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11) for w in omega]
@@ -69,6 +76,9 @@ def main():
     print(f"largest relative difference: x_amplitude {dx:.1e}, mu_max {dmu:.1e}")
     ok = brute_time / new_time >= 100 and dx < 1e-4 and dmu < 1e-4
     print("target (>= 100 times faster, agreement within 1e-4):", "met" if ok else "NOT met")
+    print(f"planar-stability check: {check_cost:.2f} times the time without it "
+          f"({min(planar_only) / omega.size * 1e3:.2f} ms per frequency without; target <= 1.5: "
+          f"{'met' if check_cost <= 1.5 else 'NOT met'})")  # fmt: skip
 
 
 if __name__ == "__main__":

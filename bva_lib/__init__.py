@@ -26,6 +26,12 @@ from .studies.sliding import (
     sliding_peak_sweep,
     steady_state_sliding,
 )
+from .studies.spatial import (
+    SpatialRun,
+    SpatialSteadyState,
+    simulate_spatial,
+    steady_state_spatial,
+)
 from .studies.steady import (
     Simulation,
     SteadyState,
@@ -78,6 +84,10 @@ __all__ = [
     "steady_state_sweep",
     "FrequencyResponse",
     "frequency_response",
+    "SpatialRun",
+    "simulate_spatial",
+    "SpatialSteadyState",
+    "steady_state_spatial",
     "continuation",
     "ball_free_frequency",
     "TuningResult",

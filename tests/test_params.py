@@ -97,6 +97,8 @@ def test_every_field_carries_unit_description_and_range():
         "rbar": "m",
         "n_eta": "1/s",
         "g": "m/s^2",
+        "omega0_y": "rad/s",
+        "n_y": "1/s",
     }
     # the ranges on the fields are the ones Params enforces
     for name in ("omega0", "rbar", "g"):
@@ -118,7 +120,12 @@ def test_the_cli_takes_its_units_from_the_fields(capsys):
     assert not hasattr(cli, "UNITS") and not hasattr(cli, "DESIGN_UNITS")
     line = cli._system_line(PAPER)
     for name, unit in units().items():
+        if getattr(PAPER, name) is None or name == "n_y":  # a carrier fixed in y: no y values
+            assert f"{name} =" not in line
+            continue
         assert f"{name} = {getattr(PAPER, name):g} {unit}".rstrip() in line
+    tower = cli._system_line(dataclasses.replace(PAPER, omega0_y=1.3, n_y=0.03))
+    assert "omega0_y = 1.3 rad/s" in tower and "n_y = 0.03 1/s" in tower
     options = {action.dest: action for action in cli._system_options()._actions}
     for name in units():
         info = field_info(name)

@@ -77,7 +77,8 @@ def _system_options():
     for name in units():
         info = field_info(name)
         unit = f", {info.unit}" if info.unit else ""
-        text = f"{info.description}{unit} ({getattr(PAPER, name):g})"
+        default = getattr(PAPER, name)
+        text = f"{info.description}{unit} ({'none' if default is None else f'{default:g}'})"
         option = "--" + name.replace("_", "-")
         container = group.add_mutually_exclusive_group() if name == "f0" else group
         container.add_argument(option, dest=name, type=float, help=text)
@@ -416,7 +417,8 @@ def format_quantities(quantities):
 def _system_line(params):
     """One line naming the system used."""
     unit = units()
-    parts = [f"{key} = {value:g} {unit[key]}".rstrip() for key, value in params.as_dict().items()]
+    parts = [f"{key} = {value:g} {unit[key]}".rstrip() for key, value in params.as_dict().items()
+             if value is not None and not (key == "n_y" and params.omega0_y is None)]  # fmt: skip
     return "system: " + ", ".join(parts)
 
 

@@ -351,9 +351,9 @@ class Explorer:
 
     @property
     def params(self):
-        """The system the sliders describe now (``g`` from the start values)."""
+        """The system the sliders describe now (the other fields from the start values)."""
         values = {name: slider.value for name, slider in self.sliders.items()}
-        return Params(**values, g=self.start.g)
+        return dataclasses.replace(self.start, **values)
 
     def set_params(self, **values):
         """Move several sliders at once, then update the views once.

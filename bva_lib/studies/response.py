@@ -12,6 +12,7 @@ curve, frequency by frequency, saying why a frequency has no numbers: the ball
 left the model's domain, or a solver failed.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +20,7 @@ import numpy as np
 from ..solvers.continuation import continuation as follow
 from ..solvers.floquet import floquet, floquet_batch
 from ..solvers.harmonic_balance import HarmonicBalance
-from ..system import model, validation
+from ..system import model, spatial, validation
 from ..system.contact import required_friction
 from .linear import linear_response
 
@@ -61,11 +62,14 @@ class PeriodicOrbit:
     valid : bool
         The orbit stays inside the model's domain (``|eta|`` < pi/2 and R_N > 0).
     multipliers : ndarray of complex, shape (4,)
-        Floquet multipliers.
+        Floquet multipliers of the in-plane perturbations.
     stable : bool
-        All multipliers inside the unit circle.
+        All in-plane multipliers inside the unit circle.
     residual : float
         Norm of the harmonic-balance residual at the solution, m/s^2.
+    out_of_plane_multipliers : ndarray of complex, shape (2,) or (4,)
+        Floquet multipliers of the perturbations out of the plane (psi, and y for a
+        carrier that moves in y; :func:`bva_lib.system.spatial.out_of_plane_matrices`).
     """
 
     omega: float
@@ -79,6 +83,19 @@ class PeriodicOrbit:
     multipliers: np.ndarray
     stable: bool
     residual: float
+    out_of_plane_multipliers: np.ndarray = None
+
+    @property
+    def out_of_plane_multiplier(self):
+        """The largest modulus of the out-of-plane Floquet multipliers (NaN if unknown)."""
+        if self.out_of_plane_multipliers is None:
+            return math.nan
+        return float(np.max(np.abs(self.out_of_plane_multipliers)))
+
+    @property
+    def planar_stable(self):
+        """True when the ball stays in its plane, every out-of-plane multiplier inside 1."""
+        return bool(self.out_of_plane_multiplier < 1.0)
 
 
 class BallHarmonicBalance(HarmonicBalance):
@@ -99,9 +116,12 @@ class BallHarmonicBalance(HarmonicBalance):
         Phases used to describe an orbit (extremes, friction, reaction).
     magnus_steps : int
         Steps of the fourth-order Magnus integrator for the monodromy matrix.
+    out_of_plane : bool
+        Describe orbits with their out-of-plane Floquet multipliers too.
     """
 
-    def __init__(self, params, harmonics=10, samples=None, fine=512, magnus_steps=64):
+    def __init__(self, params, harmonics=10, samples=None, fine=512, magnus_steps=64,
+                 out_of_plane=True):  # fmt: skip
         harmonics = validation.count("harmonics", harmonics, 1)
         self.params = params
 
@@ -114,6 +134,7 @@ class BallHarmonicBalance(HarmonicBalance):
         super().__init__(residual, partials, 2, harmonics, samples, scale=max(params.f0, 1e-6))
         self.fine_tau = 2 * np.pi * np.arange(fine) / fine
         self.magnus_steps = validation.count("magnus_steps", magnus_steps, 2)
+        self.out_of_plane = bool(out_of_plane)
 
     def linear_guess(self, omega):
         """Coefficients of the linearised steady state (a good start far from folds)."""
@@ -129,6 +150,33 @@ class BallHarmonicBalance(HarmonicBalance):
         result = floquet(self.variational_generator(z, omega), 2 * np.pi / omega,
                          self.magnus_steps)  # fmt: skip
         return result.multipliers
+
+    def out_of_plane_generator(self, z, omega):
+        """Generator A(t) of the out-of-plane perturbations about the planar orbits ``z``.
+
+        For w = (q, q'), q = (y, psi) (or psi alone for a carrier fixed in y), the
+        linearised spatial equations M q'' + C q' + K(t) q = 0 of
+        :func:`bva_lib.system.spatial.out_of_plane_matrices` give dw/dt = A(t) w.
+
+        Returns
+        -------
+        callable
+            ``generator(t)``, ``t`` (b, k) in s, returns (b, k, 2m, 2m).
+        """
+        omega = np.asarray(omega, dtype=float)
+
+        def generator(t):
+            phase = omega[:, None] * np.asarray(t, dtype=float)
+            (_, e), (_, ed), (xdd, _) = self.signals_batch(z, omega, phase)
+            mass, damping, stiffness = spatial.out_of_plane_matrices(self.params, e, ed, xdd)
+            m = mass.shape[-1]
+            blocks = -np.linalg.solve(mass, np.concatenate([stiffness, damping], axis=-1))
+            a = np.zeros(phase.shape + (2 * m, 2 * m))
+            a[..., :m, m:] = np.eye(m)
+            a[..., m:, :] = blocks
+            return a
+
+        return generator
 
     def orbit(self, z, omega):
         """Describe the orbit with coefficients ``z``: extremes, friction, reaction, stability."""
@@ -158,6 +206,10 @@ class BallHarmonicBalance(HarmonicBalance):
         eta_amplitude = (-_refined_min(-e) - _refined_min(e)) / 2
         generator = self.variational_generator_batch(z, omega)
         stability = floquet_batch(generator, 2 * np.pi / omega, self.magnus_steps)
+        out_of_plane = [None] * len(omega)
+        if self.out_of_plane:
+            out_of_plane = floquet_batch(self.out_of_plane_generator(z, omega),
+                                         2 * np.pi / omega, self.magnus_steps)  # fmt: skip
         residuals = np.linalg.norm(self.residual_batch(z, omega), axis=1)
         coefficients = self.coefficients(z)
         return [
@@ -173,6 +225,7 @@ class BallHarmonicBalance(HarmonicBalance):
                 multipliers=stability[k].multipliers,
                 stable=stability[k].stable,
                 residual=float(residuals[k]),
+                out_of_plane_multipliers=getattr(out_of_plane[k], "multipliers", None),
             )  # fmt: skip
             for k in range(len(omega))
         ]
@@ -307,6 +360,13 @@ class FrequencyResponse:
         Every periodic solution found at each frequency (stable and unstable).
     branch : ResponseBranch
         The continuation curve the solutions were taken from.
+    out_of_plane_multiplier : ndarray
+        Largest modulus of the Floquet multipliers of the perturbations out of the
+        plane, on the selected orbit; NaN where there is no orbit (status not ``"ok"``,
+        or a state reached by integration off the computed curve).
+    planar_stable : ndarray of bool
+        The ball stays in its plane there (``out_of_plane_multiplier`` < 1); ``stable``
+        says the same of the in-plane perturbations.
     """
 
     omega: np.ndarray
@@ -320,6 +380,8 @@ class FrequencyResponse:
     coexisting: np.ndarray
     orbits: list
     branch: ResponseBranch
+    out_of_plane_multiplier: np.ndarray
+    planar_stable: np.ndarray
 
     @property
     def valid(self):
@@ -435,7 +497,7 @@ def _orbit_status(orbit):
 
 
 def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max_iter=30,
-                       **steady_options):  # fmt: skip
+                       planar_stability=True, **steady_options):  # fmt: skip
     """Periodic response reached from rest at each frequency, by harmonic balance.
 
     The solution curve is followed by pseudo-arclength continuation from well
@@ -461,6 +523,9 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
         Newton iterations allowed at each frequency (the continuation keeps its own);
         a small value makes the solver fail on purpose, which the result then reports
         as ``"solver_failed"``.
+    planar_stability : bool
+        Compute the out-of-plane Floquet multipliers of each orbit (whether the ball
+        stays in its plane); without it ``out_of_plane_multiplier`` is NaN.
     **steady_options
         Passed to :func:`bva_lib.steady_state` for those checks (default
         ``max_periods=800``; a motion that has not settled by then, such as a
@@ -477,14 +542,14 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
     steady_options = {"max_periods": 800} | steady_options
     omega = validation.frequencies("omega", omega)
     max_iter = validation.count("max_iter", max_iter, 1)
-    hb = BallHarmonicBalance(params, harmonics=harmonics)
+    hb = BallHarmonicBalance(params, harmonics=harmonics, out_of_plane=planar_stability)
     # follow the curve from well below to well above the resonances, where the response is
     # small and unique, so every fold in between is passed
     resonances = (params.omega0, params.omega_abs)
     low = min(float(omega.min()) * 0.98, 0.7 * min(resonances))
     high = max(float(omega.max()) * 1.02, 1.4 * max(resonances))
     curve = branch(hb, low, high, describe=False)
-    columns = {k: np.full(omega.shape, np.nan) for k in ("x", "eta", "mu", "normal")}
+    columns = {k: np.full(omega.shape, np.nan) for k in ("x", "eta", "mu", "normal", "plane")}
     stable = np.zeros(omega.shape, dtype=bool)
     status = np.full(omega.shape, SOLVER_FAILED, dtype=object)
     messages = [""] * len(omega)
@@ -494,6 +559,7 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
     def record(i, source, sentence):
         columns["x"][i], columns["eta"][i] = source.x_amplitude, source.eta_amplitude
         columns["mu"][i], columns["normal"][i] = source.mu_max, source.normal_min
+        columns["plane"][i] = getattr(source, "out_of_plane_multiplier", math.nan)
         status[i], messages[i] = OK, sentence
 
     if curve.status != "start_failed":
@@ -542,4 +608,5 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
         omega=omega, x_amplitude=columns["x"], eta_amplitude=columns["eta"],
         mu_max=columns["mu"], normal_min=columns["normal"], stable=stable, status=status,
         messages=messages, coexisting=coexisting, orbits=all_orbits, branch=curve,
+        out_of_plane_multiplier=columns["plane"], planar_stable=columns["plane"] < 1.0,
     )  # fmt: skip

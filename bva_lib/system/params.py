@@ -9,6 +9,13 @@ The notation follows the paper, equations (4.13)-(4.14):
 ``rbar``    R - r, cavity radius minus ball radius, m
 ``n_eta``   absorber damping, C_eta/(2m), 1/s
 ``g``       gravitational acceleration, m/s^2
+
+and, for the spatial model (:mod:`bva_lib.system.spatial`), a carrier that moves along y:
+
+``omega0_y``  natural frequency of the carrier along y, rad/s (None, the default: the
+paper's carrier, which does not move along y)
+
+``n_y``  carrier damping along y, 1/s
 """
 
 import dataclasses
@@ -55,6 +62,8 @@ class FieldInfo(NamedTuple):
         Lower bound of the allowed values; None for none (an output, say).
     low_open : bool
         The bound itself is excluded (``> low``; else ``>= low``).
+    optional : bool
+        None is allowed (it means the feature is off).
     """
 
     name: str
@@ -62,17 +71,21 @@ class FieldInfo(NamedTuple):
     description: str
     low: float | None
     low_open: bool
+    optional: bool = False
 
     def check(self, value, owner=""):
         """``value`` as a float in this field's range (:func:`bva_lib.system.validation.real`).
 
-        The message names the field as ``<owner>.<name>`` when ``owner`` is given.
+        The message names the field as ``<owner>.<name>`` when ``owner`` is given. None
+        passes for an optional field.
         """
+        if value is None and self.optional:
+            return None
         name = f"{owner}.{self.name}" if owner else self.name
         return validation.real(name, value, low=self.low, low_open=self.low_open, unit=self.unit)
 
 
-def quantity(unit, description, *, low=None, low_open=False, **field_options):
+def quantity(unit, description, *, low=None, low_open=False, optional=False, **field_options):
     """A :func:`dataclasses.field` carrying its unit, description and allowed range.
 
     Parameters
@@ -85,10 +98,13 @@ def quantity(unit, description, *, low=None, low_open=False, **field_options):
         Lower bound (None: none).
     low_open : bool
         Exclude the bound itself.
+    optional : bool
+        Allow None.
     **field_options
         Passed on to :func:`dataclasses.field` (``default``, ...).
     """
-    metadata = {"unit": unit, "description": description, "low": low, "low_open": low_open}
+    metadata = {"unit": unit, "description": description, "low": low, "low_open": low_open,
+                "optional": optional}  # fmt: skip
     return dataclasses.field(metadata=metadata, **field_options)
 
 
@@ -104,6 +120,7 @@ def _infos(cls):
             meta["description"],
             meta.get("low"),
             meta.get("low_open", False),
+            meta.get("optional", False),
         )
     return infos
 
@@ -154,6 +171,14 @@ class Params:
         Absorber damping C_eta/(2m), 1/s; >= 0.
     g : float, optional
         Gravitational acceleration, m/s^2; > 0. Default 9.81.
+    omega0_y : float or None, optional
+        Natural frequency of the carrier along y, rad/s; > 0. Default None: the paper's
+        carrier, which moves along x only. Only the spatial model (ball out of its
+        plane, :mod:`bva_lib.system.spatial`) reads it; an axisymmetric tower has
+        ``omega0_y = omega0`` and ``n_y = n_x``.
+    n_y : float, optional
+        Carrier damping along y, C_y/(2M), 1/s; >= 0. Default 0; read only when
+        ``omega0_y`` is given.
 
     Raises
     ------
@@ -169,6 +194,11 @@ class Params:
     rbar: float = quantity("m", "cavity radius minus ball radius R - r", low=0.0, low_open=True)
     n_eta: float = quantity("1/s", "absorber damping C_eta/(2m)", low=0.0)
     g: float = quantity("m/s^2", "gravitational acceleration", low=0.0, low_open=True, default=G)
+    omega0_y: float | None = quantity(
+        "rad/s", "carrier frequency along y (none: fixed in y)", low=0.0, low_open=True,
+        optional=True, default=None,
+    )  # fmt: skip
+    n_y: float = quantity("1/s", "carrier damping along y C_y/(2M)", low=0.0, default=0.0)
 
     def __post_init__(self):
         for name, info in _infos(type(self)).items():
@@ -189,7 +219,7 @@ PAPER = Params(omega0=1.3, nu=0.05, n_x=0.03, f0=0.03 * G, rbar=4.559, n_eta=0.1
 n_x = 0.03 1/s, and the optimum rbar = 4.559 m, n_eta = 0.18 1/s."""
 
 
-FILE_KEYS = ("omega0", "nu", "n_x", "f0", "f0_g", "rbar", "n_eta", "g")
+FILE_KEYS = ("omega0", "nu", "n_x", "f0", "f0_g", "rbar", "n_eta", "g", "omega0_y", "n_y")
 """Keys of a parameter file, the fields of :class:`Params`, with the force given either as
 ``f0`` (m/s^2) or as ``f0_g`` (a multiple of g)."""
 

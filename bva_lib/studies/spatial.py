@@ -1,0 +1,355 @@
+"""Does the ball stay in its plane? Spatial motion of the ball from a slightly perturbed start.
+
+:func:`simulate_spatial` integrates the spatial equations
+(:func:`bva_lib.system.spatial.scalar_lagrange_rhs`) and stops, saying so, where the
+ball reaches the bowl's rim (polar angle pi/2) or leaves its surface.
+:func:`steady_state_spatial` integrates from rest with the ball pushed slightly out of
+the plane until the motion settles, and says what it settled into: the planar periodic
+orbit, a periodic motion out of the plane, a quasi-periodic one, or none within the
+budget. The stability of the planar orbits against such perturbations (their
+out-of-plane Floquet multipliers) is part of :func:`bva_lib.frequency_response`.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..solvers.integrate import COMPLETED, FAILED, integrate
+from ..solvers.settle import CONVERGED, settle
+from ..system import spatial, validation
+from .response import _refined_min
+
+__all__ = ["SpatialRun", "simulate_spatial", "SpatialSteadyState", "steady_state_spatial"]
+
+RIM, DETACHED = "rim", "detached"
+PLANE_TOLERANCE = 1e-6
+"""A settled motion with psi below this (rad) everywhere is back in the plane."""
+PLANAR, PERIODIC, SUBHARMONIC = "planar", "periodic", "subharmonic"
+QUASI_PERIODIC, NOT_SETTLED, SOLVER_FAILED = "quasi_periodic", "not_settled", "solver_failed"
+
+
+_MESSAGES = {
+    RIM: "the ball reached the rim of the bowl (polar angle pi/2) at t = {t:.4g} s: the "
+    "model ends there",
+    DETACHED: "the normal reaction fell to zero at t = {t:.4g} s: the ball leaves the "
+    "bowl's surface, outside the model",
+}
+
+
+def _events(params, omega, direction):
+    """Terminal events: the rim (cos eta cos psi = 0) and a normal reaction falling to 0."""
+    rhs = spatial.scalar_lagrange_rhs(params, omega, direction=direction)
+    p = params
+
+    def rim(t, y):
+        return math.cos(y[2]) * math.cos(y[3])
+
+    def contact(t, y):
+        # R_N / m = -u . X'' - g u_z + rbar |u'|^2 (u . rho'' = -rbar |u'|^2)
+        acc = rhs(t, y)
+        se, ce, sp, cp = math.sin(y[2]), math.cos(y[2]), math.sin(y[3]), math.cos(y[3])
+        speed2 = (cp * y[6]) ** 2 + y[7] ** 2
+        return (se * cp * acc[4] - sp * acc[5] + p.g * ce * cp + p.rbar * speed2) / p.g
+
+    return {RIM: (rim, _MESSAGES[RIM]), DETACHED: (contact, _MESSAGES[DETACHED])}
+
+
+@dataclass(frozen=True)
+class SpatialRun:
+    """A spatial simulation, from :func:`simulate_spatial`.
+
+    Attributes
+    ----------
+    t : ndarray
+        Times, s.
+    y : ndarray, shape (8, n)
+        ``(x, y, eta, psi, x', y', eta', psi')`` in m, m, rad, rad and rates.
+    status : str
+        ``"completed"``, ``"rim"``, ``"detached"`` or ``"failed"``.
+    message : str
+        A sentence on how it ended.
+    """
+
+    t: np.ndarray
+    y: np.ndarray
+    status: str
+    message: str
+
+    @property
+    def valid(self):
+        """The run stayed inside the model's domain to its end."""
+        return self.status == COMPLETED
+
+
+def _start(params, start, perturbation):
+    state = np.zeros(8) if start is None else validation.state("start", start, 8, (
+        "x", "y", "eta", "psi", "x_dot", "y_dot", "eta_dot", "psi_dot"))  # fmt: skip
+    state = np.array(state, dtype=float)
+    state[3] += validation.real("perturbation", perturbation, unit="rad")
+    if not spatial.carrier_moves_in_y(params):
+        state[1] = state[5] = 0.0
+    return state
+
+
+def _run(params, omega, direction, y0, t0, t1, samples, rtol, atol):
+    rhs = spatial.scalar_lagrange_rhs(params, omega, direction=direction)
+    t_eval = np.linspace(t0, t1, samples) if samples else None
+    outcome = integrate(rhs, (t0, t1), y0, events=_events(params, omega, direction),
+                        t_eval=t_eval, rtol=rtol, atol=atol)  # fmt: skip
+    return outcome
+
+
+def simulate_spatial(params, omega, t_end, *, start=None, perturbation=0.0, direction=0.0,
+                     samples=4000, rtol=1e-9, atol=1e-11):  # fmt: skip
+    """Integrate the spatial model from ``start`` (default rest) to ``t_end``.
+
+    Parameters
+    ----------
+    params : Params
+        With ``omega0_y`` for a carrier that moves along y.
+    omega : float
+        Forcing frequency, rad/s, > 0.
+    t_end : float
+        End time, s, > 0.
+    start : array_like, shape (8,), optional
+        ``(x, y, eta, psi, x', y', eta', psi')``; default rest.
+    perturbation : float
+        Added to the start's psi, rad (a push out of the plane).
+    direction : float
+        The force's direction in the x-y plane, rad from the x-axis.
+    samples : int
+        Output times, evenly spaced.
+
+    Returns
+    -------
+    SpatialRun
+        Ends early, with ``status`` ``"rim"`` or ``"detached"``, where the ball leaves
+        the model's domain.
+    """
+    omega = validation.real("omega", omega, low=0.0, low_open=True, unit="rad/s")
+    t_end = validation.real("t_end", t_end, low=0.0, low_open=True, unit="s")
+    spatial.force_direction(direction)
+    y0 = _start(params, start, perturbation)
+    samples = validation.count("samples", samples, 2)
+    outcome = _run(params, omega, direction, y0, 0.0, t_end, samples, rtol, atol)
+    return SpatialRun(outcome.t, outcome.y, outcome.status, outcome.message)
+
+
+@dataclass(frozen=True)
+class SpatialSteadyState:
+    """The motion the ball settles into from a slightly perturbed planar start.
+
+    Attributes
+    ----------
+    omega : float
+        Forcing frequency, rad/s.
+    status : str
+        ``"planar"`` (back to the plane: the planar orbit is stable), ``"periodic"``
+        (a periodic motion out of the plane at the forcing period), ``"subharmonic"``
+        (periodic at a multiple of it), ``"quasi_periodic"`` (bounded, its envelope
+        steady, not periodic), ``"not_settled"`` (none of these within the budget),
+        ``"rim"`` or ``"detached"`` (the ball leaves the model's domain) or
+        ``"solver_failed"``.
+    message : str
+        A sentence on the outcome and its evidence.
+    x_amplitude, y_amplitude : float
+        Half the carrier's range of motion along x and y over the final window, m.
+    eta_amplitude : float
+        Half the range of eta, rad.
+    psi_amplitude : float
+        Largest angle between the ball centre's radius and the x-z plane, rad.
+    polar_amplitude : float
+        Largest angle of the ball's centre from the bottom, rad.
+    mu_max : float
+        Largest friction ratio rolling needs over the final window.
+    normal_min : float
+        Smallest normal reaction per ball weight over the final window.
+    periods : int
+        Forcing periods integrated.
+    t, y : ndarray
+        The final window (times, s, and states as in :class:`SpatialRun`).
+    """
+
+    omega: float
+    status: str
+    message: str
+    x_amplitude: float
+    y_amplitude: float
+    eta_amplitude: float
+    psi_amplitude: float
+    polar_amplitude: float
+    mu_max: float
+    normal_min: float
+    periods: int
+    t: np.ndarray
+    y: np.ndarray
+
+    @property
+    def valid(self):
+        """True when the motion settled inside the model's domain (the numbers exist)."""
+        return self.status in (PLANAR, PERIODIC, SUBHARMONIC, QUASI_PERIODIC)
+
+
+def _describe(params, omega, direction, t, y):
+    """Amplitudes, friction and reaction over a window of the motion.
+
+    Extremes are refined by a parabola through the three samples around each (as for
+    the planar orbits), so that a few hundred samples per period give them to 1e-8.
+    """
+    normal, _, friction = spatial.contact_force(params, t, y, omega, direction=direction)
+    polar = spatial.polar_angle(y[2], y[3])
+
+    def largest(values):
+        return -_refined_min(-np.asarray(values, dtype=float))
+
+    def half_range(values):
+        return (largest(values) - _refined_min(np.asarray(values, dtype=float))) / 2
+
+    return {
+        "x_amplitude": half_range(y[0]),
+        "y_amplitude": half_range(y[1]),
+        "eta_amplitude": half_range(y[2]),
+        "psi_amplitude": largest(np.abs(y[3])),  # u_y = sin psi: psi is that angle itself
+        "polar_amplitude": largest(polar),
+        "mu_max": largest(friction),
+        "normal_min": _refined_min(normal),
+    }
+
+
+def _scales(motion):
+    """The scale of each state component for relative changes: the swing of its kind.
+
+    ``motion`` (8, k) samples the motion over some periods. Displacements (x, y), angles
+    (eta, psi) and their rates are measured against the largest range among their kind,
+    so that a psi decaying to nothing counts as settled against the swing of eta, not
+    against its own vanishing range.
+    """
+    ranges = np.ptp(np.asarray(motion), axis=1)
+    scale = np.empty(8)
+    for group in ([0, 1], [2, 3], [4, 5], [6, 7]):
+        scale[group] = max(float(np.max(ranges[group])), 1e-12)
+    return scale
+
+
+def steady_state_spatial(params, omega, *, perturbation=1e-3, direction=0.0, tol=1e-8,
+                         max_periods=3000, window=60, samples_per_period=100):  # fmt: skip
+    """The motion the ball settles into from rest, pushed ``perturbation`` out of its plane.
+
+    The Poincare samples (the state once per forcing period) are followed until they
+    converge (:func:`bva_lib.solvers.settle.settle`). If they do not within
+    ``max_periods``, a further window of ``window`` periods tells the rest apart: samples
+    that repeat every k = 2, 3 or 4 periods are a subharmonic motion; samples that do
+    not repeat while the envelope (the largest x and psi per period) is the same in the
+    window's two halves to 2 % are a quasi-periodic motion; anything else has not
+    settled.
+
+    Parameters
+    ----------
+    params : Params
+    omega : float
+        Forcing frequency, rad/s, > 0.
+    perturbation : float
+        The start's angle out of the plane, rad; a finite number (0 keeps the ball in the
+        plane).
+    direction : float
+        The force's direction, rad from the x-axis.
+    tol : float
+        Tolerance on the relative distance of the Poincare samples to their limit.
+    max_periods : int
+        Most forcing periods integrated before the final window.
+    window : int
+        Periods of the final window the numbers are read from.
+    samples_per_period : int
+        Output times per period in the final window.
+
+    Returns
+    -------
+    SpatialSteadyState
+    """
+    omega = validation.real("omega", omega, low=0.0, low_open=True, unit="rad/s")
+    perturbation = validation.real("perturbation", perturbation, unit="rad")
+    spatial.force_direction(direction)
+    tol = validation.real("tol", tol, low=0.0, low_open=True)
+    max_periods = validation.count("max_periods", max_periods, 1)
+    window = validation.count("window", window, 4)
+    samples_per_period = validation.count("samples_per_period", samples_per_period, 8)
+    period = 2 * math.pi / omega
+    y0 = _start(params, None, perturbation)
+    rtol, atol = 1e-10, 1e-12
+
+    def advance(state, first, n):
+        t0 = first * period
+        bounds = t0 + period * np.arange(n + 1)
+        outcome = _run(params, omega, direction, state, t0, bounds[-1], 0, rtol, atol)
+        if outcome.status != COMPLETED:
+            return outcome.status, outcome.message, outcome.t_event, None, None, state
+        solution = outcome.solution
+        marks = solution(bounds).T
+        motion = solution(np.linspace(t0, bounds[-1], 16 * n + 1))  # the chunk's swing
+        return COMPLETED, "", None, marks, _scales(motion), marks[-1]
+
+    settled = settle(advance, y0, tol=tol, max_periods=max_periods, chunk=20)
+    done = settled.periods
+    if settled.status in (RIM, DETACHED):
+        return _empty(omega, settled.status, settled.message, done)
+    if settled.status == FAILED:
+        return _empty(omega, SOLVER_FAILED, settled.message, done)
+    t0 = done * period
+    count = window * samples_per_period + 1
+    outcome = _run(params, omega, direction, settled.state, t0, t0 + window * period, count,
+                   rtol, atol)  # fmt: skip
+    if outcome.status != COMPLETED:
+        status = outcome.status if outcome.status in (RIM, DETACHED) else SOLVER_FAILED
+        return _empty(omega, status, outcome.message, done + window)
+    t, y = outcome.t, outcome.y
+    marks = y[:, ::samples_per_period]  # once per period
+    numbers = _describe(params, omega, direction, t, y)
+    out_of_plane = numbers["psi_amplitude"] > PLANE_TOLERANCE
+    repeats = settled.status == CONVERGED
+    size = _scales(y)[:, None]
+    if not repeats:  # not converged to tol, but the samples may repeat every period anyway
+        repeats = np.max(np.abs(marks[:, 1:] - marks[:, :-1]) / size) < 1e-6
+    if repeats:
+        status = PERIODIC if out_of_plane else PLANAR
+        t_last = t[-1] - period + period * np.arange(512) / 512
+        last = outcome.solution(t_last)
+        numbers = _describe(params, omega, direction, t_last, last)
+        where = (f"out of the plane, psi up to {numbers['psi_amplitude']:.4f} rad"
+                 if out_of_plane else "back in the plane: the planar orbit is stable")  # fmt: skip
+        evidence = (f"Poincare samples converged to {settled.distance:.1e}"
+                    if settled.status == CONVERGED
+                    else "the once-per-period samples repeat to 1e-6 of the swing")  # fmt: skip
+        message = f"periodic after {done} periods ({evidence}); {where}"
+        return SpatialSteadyState(omega, status, message, **numbers, periods=done + window,
+                                  t=t_last, y=last)  # fmt: skip
+    for k in (2, 3, 4):
+        repeat = np.max(np.abs(marks[:, k:] - marks[:, :-k]) / size)
+        if repeat < 1e-4:
+            message = (f"periodic with {k} forcing periods after {done + window} periods "
+                       f"(the samples repeat every {k} periods to {repeat:.1e})")  # fmt: skip
+            return SpatialSteadyState(omega, SUBHARMONIC, message, **numbers,
+                                      periods=done + window, t=t, y=y)  # fmt: skip
+    half = window // 2 * samples_per_period
+    envelope = []
+    for part in (y[:, :half], y[:, half:]):
+        envelope.append((np.max(np.abs(part[0])), np.max(np.abs(part[3]))))
+    (x1, p1), (x2, p2) = envelope
+    spread = max(abs(x1 - x2) / max(x1, x2, 1e-12), abs(p1 - p2) / max(p1, p2, 1e-12))
+    if spread < 0.02:
+        message = (f"quasi-periodic: after {done + window} periods the once-per-period samples "
+                   f"still move (by {np.max(np.abs(np.diff(marks, axis=1)) / size):.2g} of "
+                   f"their range per period) while the envelope of the last {window} periods "
+                   f"is steady to {spread:.1%}")  # fmt: skip
+        return SpatialSteadyState(omega, QUASI_PERIODIC, message, **numbers,
+                                  periods=done + window, t=t, y=y)  # fmt: skip
+    message = (f"not settled after {done + window} periods: neither periodic nor with a "
+               f"steady envelope (the two halves of the last window differ by {spread:.1%}); "
+               f"raise max_periods")  # fmt: skip
+    return _empty(omega, NOT_SETTLED, message, done + window)
+
+
+def _empty(omega, status, message, periods):
+    nan = math.nan
+    return SpatialSteadyState(omega, status, message, nan, nan, nan, nan, nan, nan, nan, periods,
+                              np.empty(0), np.empty((8, 0)))  # fmt: skip

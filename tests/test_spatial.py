@@ -1,0 +1,243 @@
+"""The spatial model (ball out of its plane) against the planar model and by a second route."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import cumulative_simpson, solve_ivp
+
+import bva_lib
+from bva_lib import PAPER
+from bva_lib.studies.response import BallHarmonicBalance
+from bva_lib.system import spatial
+
+TIGHT = {"method": "DOP853", "rtol": 1e-12, "atol": 1e-13}
+TOWER = dataclasses.replace(PAPER, omega0_y=PAPER.omega0, n_y=PAPER.n_x)  # axisymmetric
+MAST = dataclasses.replace(PAPER, omega0_y=1.21, n_y=0.02, nu=0.08, rbar=3.9, n_eta=0.25)
+# a state well out of the plane, moving in every direction
+START = np.array([0.02, -0.01, 0.3, 0.2, 0.1, 0.05, -0.1, 0.15])
+
+
+def lagrange_run(params, omega, y0, t_eval, **options):
+    rhs = spatial.lagrange_rhs(params, omega, **options)
+    return solve_ivp(rhs, (0, t_eval[-1]), y0, t_eval=t_eval, **TIGHT)
+
+
+def test_a_planar_start_is_the_planar_model():
+    t = np.linspace(0, 60, 301)
+    planar = solve_ivp(bva_lib.rhs, (0, 60), [0.01, 0, 0.2, 0], args=(PAPER, 1.3), t_eval=t,
+                       **TIGHT)  # fmt: skip
+    for params in (PAPER, TOWER):  # a y-carrier stays at rest: nothing pushes it off the plane
+        run = lagrange_run(params, 1.3, [0.01, 0, 0.2, 0, 0, 0, 0, 0], t)
+        np.testing.assert_allclose(run.y[[0, 4, 2, 6]], planar.y, rtol=0, atol=1e-10)
+        np.testing.assert_array_equal(run.y[[1, 3, 5, 7]], 0.0)
+
+
+@pytest.mark.parametrize(
+    ("params", "options"),
+    [(PAPER, {}), (PAPER, {"spin": 0.3}), (TOWER, {}), (MAST, {"direction": 0.7, "spin": -0.2})],
+    ids=["fixed-in-y", "spinning", "tower", "mast-oblique-force"],
+)
+def test_lagrange_and_newton_euler_agree(params, options):
+    """Two derivations: the chart with the conserved spin, and Cartesian Newton-Euler."""
+    t = np.linspace(0, 30, 61)
+    spin = options.get("spin", 0.0)
+    lagrange = lagrange_run(params, 1.25, START, t, **options)
+    rhs = spatial.newton_euler_rhs(params, 1.25, direction=options.get("direction", 0.0))
+    start = spatial.newton_euler_state(START, params, spin)
+    newton = solve_ivp(rhs, (0, 30), start, t_eval=t, **TIGHT)
+    back = [spatial.lagrange_state(state, params) for state in newton.y.T]
+    states = np.array([state for state, _ in back]).T
+    moving = [0, 2, 3, 4, 6, 7] + ([1, 5] if spatial.carrier_moves_in_y(params) else [])
+    np.testing.assert_allclose(states[moving], lagrange.y[moving], rtol=0, atol=1e-8)
+    # the spin about the normal is conserved by Newton-Euler, which does not assume it
+    np.testing.assert_allclose([s for _, s in back], spin, atol=1e-9)
+
+
+@pytest.mark.parametrize("params", [PAPER, MAST], ids=["fixed-in-y", "mast"])
+def test_energy_balance(params):
+    """d(energy)/dt = power in - power dissipated, integrated along a spatial run."""
+    t = np.linspace(0, 10, 20001)
+    run = lagrange_run(params, 1.25, START, t, direction=0.4)
+    energy = spatial.energy(params, run.y)
+    power_in, dissipated = spatial.power(params, run.t, run.y, 1.25, direction=0.4)
+    work = cumulative_simpson(power_in - dissipated, x=run.t, initial=0)
+    assert np.max(np.abs(energy - energy[0] - work)) < 1e-9 * np.max(np.abs(energy))
+
+
+def test_planar_energy_and_contact_force_are_the_planar_model_s():
+    x, xd, eta, etad = 0.01, 0.3, 0.2, -0.2
+    state = [x, 0, eta, 0, xd, 0, etad, 0]
+    assert spatial.energy(PAPER, state) == pytest.approx(bva_lib.energy(PAPER, [x, xd, eta, etad]),
+                                                         rel=1e-14)  # fmt: skip
+    normal, tangential, friction = spatial.contact_force(PAPER, 1.0, state, 1.3)
+    x_dd, eta_dd = bva_lib.accelerations(PAPER, 1.0, [x, xd, eta, etad], 1.3)
+    planar_normal = bva_lib.normal_reaction(PAPER, eta, etad, x_dd)
+    assert normal == pytest.approx(planar_normal, rel=1e-12)
+    assert tangential[1] == 0.0
+    planar_friction = bva_lib.required_friction(PAPER, eta, etad, eta_dd)
+    assert friction == pytest.approx(planar_friction, rel=1e-12)
+
+
+@pytest.mark.parametrize("params", [PAPER, TOWER], ids=["fixed-in-y", "tower"])
+def test_out_of_plane_linearisation_is_the_spatial_model_s(params):
+    """The linear out-of-plane equations against finite differences of the full model."""
+    rng = np.random.default_rng(3)
+    eta, etad, xd, x = rng.uniform(-0.6, 0.6, 4)
+    t = 0.7
+    planar = np.array([x, 0, eta, 0, xd, 0, etad, 0])
+    acc = spatial.lagrange_accelerations(params, t, planar[:4], planar[4:], 1.25)
+    mass, damping, stiffness = spatial.out_of_plane_matrices(params, eta, etad, acc[0])
+    moving = [1, 3] if spatial.carrier_moves_in_y(params) else [3]
+    h = 1e-6
+
+    def accelerations(state):
+        return spatial.lagrange_accelerations(params, t, state[:4], state[4:], 1.25)
+
+    columns, in_plane = [], []
+    for index in [*moving, *[4 + i for i in moving]]:
+        step = np.zeros(8)
+        step[index] = h
+        up, down = accelerations(planar + step), accelerations(planar - step)
+        columns.append((up - down)[moving] / (2 * h))
+        in_plane.append(np.max(np.abs(up[[0, 2]] - acc[[0, 2]])))
+    numeric = np.array(columns).T  # d(q'')/d(q, q') of the out-of-plane coordinates
+    expected = -np.linalg.solve(mass, np.concatenate([stiffness, damping], axis=-1))
+    np.testing.assert_allclose(numeric, expected, rtol=1e-6, atol=1e-7)
+    # and the in-plane accelerations do not change at first order (the two decouple)
+    assert max(in_plane) < 1e-10
+
+
+@pytest.mark.parametrize(("params", "omega"), [(PAPER, 1.2), (PAPER, 1.32), (TOWER, 1.32)],
+                         ids=["stable", "unstable", "tower"])  # fmt: skip
+def test_out_of_plane_multipliers_against_the_growth_in_time(params, omega):
+    """The Floquet multipliers against a small perturbation grown in the full spatial model."""
+    response = bva_lib.frequency_response(params, [omega], check_from_rest=False)
+    (orbit,) = [o for o in response.orbits[0] if o.stable]
+    largest = orbit.out_of_plane_multiplier
+    assert response.out_of_plane_multiplier[0] == largest
+    assert response.planar_stable[0] == (largest < 1)
+    hb = BallHarmonicBalance(params)
+    (x, eta), (xd, etad), _ = hb.signals(orbit.coefficients.reshape(-1), omega, [0.0])
+    period = 2 * math.pi / omega
+    periods = 80
+    start = [x[0], 0, eta[0], 1e-7, xd[0], 0, etad[0], 0]
+    t = np.arange(periods + 1) * period
+    run = solve_ivp(spatial.lagrange_rhs(params, omega), (0, t[-1]), start, t_eval=t,
+                    method="DOP853", rtol=1e-11, atol=1e-15)  # fmt: skip
+    size = np.linalg.norm(run.y[[1, 3, 5, 7]] * np.array([[1], [1], [1 / omega], [1 / omega]]),
+                          axis=0)  # fmt: skip
+    growth = (size[-1] / size[-41]) ** (1 / 40)
+    assert growth == pytest.approx(largest, rel=2e-2)
+
+
+def test_frequency_response_reports_planar_stability_where_it_has_numbers():
+    strong = bva_lib.system_from({"f0_g": 0.1})
+    response = bva_lib.frequency_response(strong, [1.0, 1.3641441])
+    assert response.status.tolist() == ["ok", "detached"]
+    assert np.isfinite(response.out_of_plane_multiplier[0])
+    assert math.isnan(response.out_of_plane_multiplier[1]) and not response.planar_stable[1]
+
+
+@pytest.mark.parametrize(
+    ("change", "name"),
+    [
+        ({"omega0_y": -1.0}, "omega0_y"),
+        ({"omega0_y": math.nan}, "omega0_y"),
+        ({"n_y": -0.1}, "n_y"),
+    ],  # fmt: skip
+)
+def test_bad_carrier_is_refused_with_its_name(change, name):
+    with pytest.raises(ValueError, match=name):
+        bva_lib.system_from(change)
+
+
+@pytest.mark.parametrize("direction", [math.nan, math.inf, "x"])
+def test_a_force_direction_that_is_not_a_number_is_refused(direction):
+    with pytest.raises(ValueError, match="direction"):
+        spatial.lagrange_rhs(PAPER, 1.3, direction=direction)(0.0, START)
+    with pytest.raises(ValueError, match="direction"):
+        spatial.newton_euler_rhs(PAPER, 1.3, direction=direction)
+
+
+# ---------------------------------------------------------------- spatial steady states
+
+
+@pytest.fixture(scope="module")
+def whirl():
+    """The paper's system at 1.32 rad/s, where the planar orbit is unstable out of its plane."""
+    return bva_lib.steady_state_spatial(PAPER, 1.32)
+
+
+def test_where_the_plane_is_stable_the_ball_comes_back_to_it():
+    state = bva_lib.steady_state_spatial(PAPER, 1.2)
+    assert state.status == "planar" and state.valid and "back in the plane" in state.message
+    planar = bva_lib.frequency_response(PAPER, [1.2])
+    assert planar.planar_stable[0]
+    assert state.x_amplitude == pytest.approx(planar.x_amplitude[0], rel=1e-5)
+    assert state.mu_max == pytest.approx(planar.mu_max[0], rel=1e-4)
+    assert state.psi_amplitude < 1e-6 and state.y_amplitude == 0.0
+
+
+def test_where_it_is_unstable_the_ball_settles_out_of_its_plane(whirl):
+    assert not bva_lib.frequency_response(PAPER, [1.32]).planar_stable[0]
+    assert whirl.status == "periodic" and whirl.valid
+    assert whirl.psi_amplitude > 0.05 and "out of the plane" in whirl.message
+    assert whirl.polar_amplitude > whirl.eta_amplitude  # it swings out of the x-z plane
+    assert 0 < whirl.normal_min < 1 and 0 < whirl.mu_max < 1
+
+
+def test_the_out_of_plane_motion_is_periodic_by_the_second_route(whirl):
+    """Newton-Euler from the settled state comes back to it after one forcing period."""
+    period = 2 * math.pi / 1.32
+    start = whirl.y[:, -1]
+    t0 = whirl.t[-1]
+    rhs = spatial.newton_euler_rhs(PAPER, 1.32)
+    run = solve_ivp(rhs, (t0, t0 + period), spatial.newton_euler_state(start, PAPER), **TIGHT)
+    back, spin = spatial.lagrange_state(run.y[:, -1], PAPER)
+    moving = [0, 2, 3, 4, 6, 7]
+    np.testing.assert_allclose(back[moving], start[moving], atol=1e-5)
+    assert abs(spin) < 1e-9
+    # the extremes are the sampled ones refined by a parabola: a little beyond them
+    normal, _, friction = spatial.contact_force(PAPER, whirl.t, whirl.y, 1.32)
+    assert np.min(normal) - 1e-5 < whirl.normal_min <= np.min(normal)
+    assert np.max(friction) <= whirl.mu_max < np.max(friction) + 1e-5
+
+
+def test_leaving_the_model_s_domain_gives_no_numbers():
+    strong = bva_lib.system_from({"f0_g": 0.1})
+    state = bva_lib.steady_state_spatial(strong, 1.3641441)
+    assert state.status in ("rim", "detached") and not state.valid
+    assert math.isnan(state.x_amplitude) and math.isnan(state.mu_max)
+    run = bva_lib.simulate_spatial(strong, 1.3641441, 200.0, perturbation=0.01)
+    assert run.status in ("rim", "detached") and not run.valid
+    assert run.t[-1] < 200.0 and ("rim" in run.message or "normal reaction" in run.message)
+
+
+@pytest.mark.parametrize(
+    ("arguments", "name"),
+    [
+        ({"perturbation": math.nan}, "perturbation"),
+        ({"direction": math.inf}, "direction"),
+        ({"max_periods": 0}, "max_periods"),
+    ],  # fmt: skip
+)
+def test_bad_arguments_of_the_steady_state_are_refused_by_name(arguments, name):
+    with pytest.raises(ValueError, match=name):
+        bva_lib.steady_state_spatial(PAPER, 1.3, **arguments)
+
+
+def test_structure_files_and_the_command_line_take_the_carrier_s_y_motion(tmp_path, capsys):
+    from bva_lib.faces import cli
+
+    path = tmp_path / "tower.yaml"
+    structure_only = "omega0: 0.85\nnu: 0.03\nn_x: 0.012\nf0_g: 0.012\n"
+    path.write_text(structure_only + "omega0_y: 0.85\nn_y: 0.012\n")
+    _, structure = bva_lib.load_structure(path)
+    assert (structure.params.omega0_y, structure.params.n_y) == (0.85, 0.012)
+    (tmp_path / "planar.yaml").write_text(structure_only)
+    planar = bva_lib.load_structure(tmp_path / "planar.yaml")[1].params
+    assert planar.rbar == structure.params.rbar  # the tuning ignores the y-motion
+    assert cli.main(["tune", "--omega0-y", "1.3", "--n-y", "0.03", "--json"]) == 0
+    assert '"omega0_y": 1.3' in capsys.readouterr().out
