@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+import bva_lib
 from bva_lib import PAPER
 from bva_lib.faces.cli import build_parser, main
 from bva_lib.studies.optimal import METHODS
@@ -116,6 +117,10 @@ def test_sweep_json(capsys):
     assert document["omega"][0] == pytest.approx(0.8 * PAPER.omega0)
     assert document["omega"][-1] == pytest.approx(1.25 * PAPER.omega0)
     assert all(document["valid"]) and all(document["stable"])
+    # whether the ball stays in its plane, from the out-of-plane Floquet multipliers
+    sweep = bva_lib.frequency_response(PAPER, document["omega"])
+    assert document["out_of_plane_multiplier"] == pytest.approx(sweep.out_of_plane_multiplier)
+    assert document["planar_stable"] == sweep.planar_stable.tolist()
     # the response peaks inside the band, between the two resonances
     amplitudes = document["x_amplitude"]
     assert max(amplitudes) == amplitudes[2] and 0 < min(amplitudes) < 1

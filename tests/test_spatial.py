@@ -24,6 +24,7 @@ def lagrange_run(params, omega, y0, t_eval, **options):
     return solve_ivp(rhs, (0, t_eval[-1]), y0, t_eval=t_eval, **TIGHT)
 
 
+@pytest.mark.slow
 def test_a_planar_start_is_the_planar_model():
     t = np.linspace(0, 60, 301)
     planar = solve_ivp(bva_lib.rhs, (0, 60), [0.01, 0, 0.2, 0], args=(PAPER, 1.3), t_eval=t,
@@ -111,6 +112,7 @@ def test_out_of_plane_linearisation_is_the_spatial_model_s(params):
 
 @pytest.mark.parametrize(("params", "omega"), [(PAPER, 1.2), (PAPER, 1.32), (TOWER, 1.32)],
                          ids=["stable", "unstable", "tower"])  # fmt: skip
+@pytest.mark.slow
 def test_out_of_plane_multipliers_against_the_growth_in_time(params, omega):
     """The Floquet multipliers against a small perturbation grown in the full spatial model."""
     response = bva_lib.frequency_response(params, [omega], check_from_rest=False)
@@ -170,6 +172,7 @@ def whirl():
     return bva_lib.steady_state_spatial(PAPER, 1.32)
 
 
+@pytest.mark.slow
 def test_where_the_plane_is_stable_the_ball_comes_back_to_it():
     state = bva_lib.steady_state_spatial(PAPER, 1.2)
     assert state.status == "planar" and state.valid and "back in the plane" in state.message
@@ -180,6 +183,7 @@ def test_where_the_plane_is_stable_the_ball_comes_back_to_it():
     assert state.psi_amplitude < 1e-6 and state.y_amplitude == 0.0
 
 
+@pytest.mark.slow
 def test_where_it_is_unstable_the_ball_settles_out_of_its_plane(whirl):
     assert not bva_lib.frequency_response(PAPER, [1.32]).planar_stable[0]
     assert whirl.status == "periodic" and whirl.valid
@@ -188,6 +192,7 @@ def test_where_it_is_unstable_the_ball_settles_out_of_its_plane(whirl):
     assert 0 < whirl.normal_min < 1 and 0 < whirl.mu_max < 1
 
 
+@pytest.mark.slow
 def test_the_out_of_plane_motion_is_periodic_by_the_second_route(whirl):
     """Newton-Euler from the settled state comes back to it after one forcing period."""
     period = 2 * math.pi / 1.32
@@ -205,6 +210,7 @@ def test_the_out_of_plane_motion_is_periodic_by_the_second_route(whirl):
     assert np.max(friction) <= whirl.mu_max < np.max(friction) + 1e-5
 
 
+@pytest.mark.slow
 def test_leaving_the_model_s_domain_gives_no_numbers():
     strong = bva_lib.system_from({"f0_g": 0.1})
     state = bva_lib.steady_state_spatial(strong, 1.3641441)
@@ -241,3 +247,54 @@ def test_structure_files_and_the_command_line_take_the_carrier_s_y_motion(tmp_pa
     assert planar.rbar == structure.params.rbar  # the tuning ignores the y-motion
     assert cli.main(["tune", "--omega0-y", "1.3", "--n-y", "0.03", "--json"]) == 0
     assert '"omega0_y": 1.3' in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_the_command_line_runs_the_spatial_model(capsys):
+    import json
+
+    from bva_lib.faces import cli
+
+    assert cli.main(["simulate", "--omega", "1.32", "--spatial", "--steady", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    state = bva_lib.steady_state_spatial(PAPER, 1.32)
+    assert document["status"] == state.status == "periodic"
+    assert document["psi_amplitude"] == pytest.approx(state.psi_amplitude, rel=1e-12)
+    assert cli.main(["simulate", "--omega", "1.2", "--spatial", "--t-end", "50", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["status"] == "completed" and 0 < document["psi_max"] < 0.01
+    assert cli.main(["simulate", "--omega", "1.2", "--perturbation", "0.1"]) == 2
+    assert "--perturbation applies with --spatial only" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------- designing against it
+
+
+@pytest.mark.slow
+def test_the_unstable_band_grows_with_the_force():
+    from bva_lib.studies.spatial import planar_band
+
+    omega = np.linspace(1.28, 1.38, 11)
+    band = planar_band(PAPER, omega, [0.02, 0.03, 0.04])
+    assert band.intervals(0) == []  # weak force: the plane holds
+    ((low, high),) = band.intervals(1)  # the paper's force: near the upper peak
+    assert low == pytest.approx(1.31) and high == pytest.approx(1.34)
+    assert band.unstable[2].sum() > band.unstable[1].sum()
+    direct = bva_lib.frequency_response(bva_lib.system_from({"f0_g": 0.03}), omega)
+    np.testing.assert_allclose(band.multiplier[1], direct.out_of_plane_multiplier, rtol=1e-12)
+
+
+@pytest.mark.slow
+def test_the_least_damping_that_keeps_the_ball_planar():
+    from bva_lib.studies.spatial import least_planar_n_eta
+
+    omega = np.linspace(1.30, 1.35, 6)
+    found = least_planar_n_eta(PAPER, omega, bracket=(0.12, 0.3), rtol=1e-2)
+    assert found.status == "found" and PAPER.n_eta < found.n_eta < 0.2
+    above = bva_lib.frequency_response(dataclasses.replace(PAPER, n_eta=found.n_eta), omega)
+    below = bva_lib.frequency_response(dataclasses.replace(PAPER, n_eta=0.98 * found.n_eta), omega)
+    assert above.valid.all() and above.planar_stable.all()
+    assert not below.planar_stable.all()
+    assert least_planar_n_eta(PAPER, omega, bracket=(0.25, 0.3)).status == "below_bracket"
+    with pytest.raises(ValueError, match="bracket"):
+        least_planar_n_eta(PAPER, omega, bracket=(0.3, 0.1))

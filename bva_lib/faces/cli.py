@@ -32,6 +32,7 @@ import yaml
 from ..studies.design import DENSITIES, DENSITY_UNIT, AbsorberDesign, size_absorber
 from ..studies.optimal import METHODS, tune
 from ..studies.response import frequency_response
+from ..studies.spatial import simulate_spatial, steady_state_spatial
 from ..studies.steady import simulate, steady_state
 from ..studies.structure import DEFAULT_TUNING, load_structure
 from ..system import validation
@@ -116,6 +117,18 @@ def _add_simulate(subparsers, common):
     )
     parser.add_argument(
         "--steady", action="store_true", help="find the steady state reached from rest instead"
+    )
+    parser.add_argument(
+        "--spatial",
+        action="store_true",
+        help="the spatial model: the ball may leave its plane (with --steady: the motion it "
+        "settles into)",
+    )
+    parser.add_argument(
+        "--perturbation",
+        type=float,
+        default=None,
+        help="with --spatial: the start's angle out of the plane, rad (default 1e-3)",
     )
     parser.set_defaults(handler=run_simulate)
 
@@ -283,6 +296,42 @@ def _run_steady(args, params):
     ]
 
 
+def _run_spatial(args, params):
+    """``bva simulate --spatial``: the spatial model from rest, pushed out of its plane."""
+    push = 1e-3 if args.perturbation is None else args.perturbation
+    push = validation.real("--perturbation", push, unit="rad")
+    if args.samples_per_period is not None:
+        raise ValueError("--samples-per-period does not apply with --spatial")
+    if args.steady:
+        if args.t_end is not None:
+            raise ValueError("--t-end does not apply with --steady")
+        state = steady_state_spatial(params, args.omega, perturbation=push)
+        return [
+            ("omega", args.omega, "rad/s"),
+            ("status", state.status, ""),
+            ("message", state.message, ""),
+            ("x_amplitude", state.x_amplitude, "m"),
+            ("y_amplitude", state.y_amplitude, "m"),
+            ("eta_amplitude", state.eta_amplitude, "rad"),
+            ("psi_amplitude", state.psi_amplitude, "rad"),
+            ("polar_amplitude", state.polar_amplitude, "rad"),
+            ("mu_max", state.mu_max, ""),
+            ("normal_min", state.normal_min, "m g"),
+            ("periods", state.periods, ""),
+        ]
+    t_end = 100 * 2 * math.pi / args.omega if args.t_end is None else args.t_end
+    run = simulate_spatial(params, args.omega, t_end, perturbation=push)
+    inside = run.y
+    return [
+        ("omega", args.omega, "rad/s"),
+        ("status", run.status, ""),
+        ("message", run.message, ""),
+        ("t_end", float(run.t[-1]), "s"),
+        ("x_max", float(np.max(np.abs(inside[0]))), "m"),
+        ("psi_max", float(np.max(np.abs(inside[3]))), "rad"),
+    ]
+
+
 def run_simulate(args, params):
     """``bva simulate``: a trajectory from rest, or with ``--steady`` the steady state.
 
@@ -292,7 +341,14 @@ def run_simulate(args, params):
         The quantities by name and their table.
     """
     validation.real("--omega", args.omega, low=0.0, low_open=True, unit="rad/s")
-    quantities = _run_steady(args, params) if args.steady else _run_trajectory(args, params)
+    if args.perturbation is not None and not args.spatial:
+        raise ValueError("--perturbation applies with --spatial only")
+    if args.spatial:
+        quantities = _run_spatial(args, params)
+    elif args.steady:
+        quantities = _run_steady(args, params)
+    else:
+        quantities = _run_trajectory(args, params)
     return {name: value for name, value, _ in quantities}, format_quantities(quantities)
 
 
@@ -303,6 +359,8 @@ SWEEP_COLUMNS = (
     ("mu_max", "mu_max"),
     ("normal_min", "normal_min (m g)"),
     ("stable", "stable"),
+    ("out_of_plane_multiplier", "out-of-plane multiplier"),
+    ("planar_stable", "stays planar"),
     ("valid", "valid"),
 )
 

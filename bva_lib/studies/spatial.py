@@ -10,6 +10,7 @@ budget. The stability of the planar orbits against such perturbations (their
 out-of-plane Floquet multipliers) is part of :func:`bva_lib.frequency_response`.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -18,9 +19,18 @@ import numpy as np
 from ..solvers.integrate import COMPLETED, FAILED, integrate
 from ..solvers.settle import CONVERGED, settle
 from ..system import spatial, validation
-from .response import _refined_min
+from .response import _refined_min, frequency_response
 
-__all__ = ["SpatialRun", "simulate_spatial", "SpatialSteadyState", "steady_state_spatial"]
+__all__ = [
+    "SpatialRun",
+    "simulate_spatial",
+    "SpatialSteadyState",
+    "steady_state_spatial",
+    "PlanarBand",
+    "planar_band",
+    "PlanarDamping",
+    "least_planar_n_eta",
+]
 
 RIM, DETACHED = "rim", "detached"
 PLANE_TOLERANCE = 1e-6
@@ -353,3 +363,141 @@ def _empty(omega, status, message, periods):
     nan = math.nan
     return SpatialSteadyState(omega, status, message, nan, nan, nan, nan, nan, nan, nan, periods,
                               np.empty(0), np.empty((8, 0)))  # fmt: skip
+
+
+# ------------------------------------------------------------------- designing against it
+
+
+@dataclass(frozen=True)
+class PlanarBand:
+    """Where the planar orbits lose their plane, over frequency and force level.
+
+    Attributes
+    ----------
+    omega : ndarray
+        Forcing frequencies, rad/s.
+    force_g : ndarray
+        Force levels, multiples of g.
+    multiplier : ndarray, shape (levels, frequencies)
+        Largest out-of-plane Floquet multiplier of the planar orbit reached from rest;
+        NaN where there is none (see ``status``).
+    status : ndarray of str, shape (levels, frequencies)
+        The :func:`bva_lib.frequency_response` status.
+    """
+
+    omega: np.ndarray
+    force_g: np.ndarray
+    multiplier: np.ndarray
+    status: np.ndarray
+
+    @property
+    def unstable(self):
+        """Where the planar orbit exists and is unstable out of its plane."""
+        with np.errstate(invalid="ignore"):
+            return self.multiplier >= 1.0
+
+    def intervals(self, level):
+        """The unstable frequency intervals at force level index ``level``, as (low, high)."""
+        mask = self.unstable[level]
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
+        return [(float(self.omega[a]), float(self.omega[b - 1])) for a, b in edges.reshape(-1, 2)]
+
+
+def planar_band(params, omega, force_g):
+    """The out-of-plane stability of the planar response at each force level.
+
+    Parameters
+    ----------
+    params : Params
+        The system (with ``omega0_y`` for a carrier moving in y); its force is replaced
+        by each level.
+    omega : array_like
+        Forcing frequencies, rad/s.
+    force_g : array_like
+        Force levels, multiples of g, > 0.
+
+    Returns
+    -------
+    PlanarBand
+    """
+    omega = validation.frequencies("omega", omega)
+    levels = validation.reals("force_g", force_g, low=0.0, low_open=True)
+    multiplier = np.full((levels.size, omega.size), np.nan)
+    status = np.empty((levels.size, omega.size), dtype=object)
+    for i, level in enumerate(levels):
+        forced = dataclasses.replace(params, f0=float(level) * params.g)
+        response = frequency_response(forced, omega)
+        multiplier[i], status[i] = response.out_of_plane_multiplier, response.status
+    return PlanarBand(omega, levels, multiplier, status)
+
+
+@dataclass(frozen=True)
+class PlanarDamping:
+    """The least absorber damping that keeps the ball planar (:func:`least_planar_n_eta`).
+
+    Attributes
+    ----------
+    n_eta : float
+        The least n_eta (1/s) at which every frequency of the band has a planar orbit
+        inside the model's domain that is stable out of its plane (to the bisection's
+        tolerance, from above); NaN when the bracket holds none.
+    status : str
+        ``"found"``, ``"below_bracket"`` (planar already at the bracket's low end, which
+        is then returned), or ``"none_in_bracket"``.
+    message : str
+        A sentence on the outcome.
+    """
+
+    n_eta: float
+    status: str
+    message: str
+
+
+def _keeps_planar(params, omega):
+    response = frequency_response(params, omega)
+    return bool(response.valid.all() and response.planar_stable.all())
+
+
+def least_planar_n_eta(params, omega, *, bracket=None, rtol=1e-3):
+    """The least n_eta that keeps the ball planar and in the model's domain over ``omega``.
+
+    Bisection on n_eta (everything else as in ``params``), with the out-of-plane Floquet
+    multipliers of :func:`bva_lib.frequency_response`. More damping is assumed to keep
+    the plane better; the result is checked at its end points.
+
+    Parameters
+    ----------
+    params : Params
+    omega : array_like
+        The band's frequencies, rad/s.
+    bracket : (float, float), optional
+        The n_eta range searched, 1/s (default 0.05 to 20 times the system's own).
+    rtol : float
+        Relative width of the final bracket.
+
+    Returns
+    -------
+    PlanarDamping
+    """
+    omega = validation.frequencies("omega", omega)
+    low, high = bracket if bracket is not None else (0.05 * params.n_eta, 20 * params.n_eta)
+    low, high = validation.band("bracket", (low, high), unit="1/s")
+    rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
+
+    def planar(n_eta):
+        return _keeps_planar(dataclasses.replace(params, n_eta=n_eta), omega)
+
+    if not planar(high):
+        return PlanarDamping(math.nan, "none_in_bracket",
+                             f"no n_eta up to {high:.4g} 1/s keeps the ball planar over the "
+                             "band")  # fmt: skip
+    if planar(low):
+        return PlanarDamping(low, "below_bracket",
+                             f"the ball stays planar over the band already at n_eta = "
+                             f"{low:.4g} 1/s, the bracket's low end")  # fmt: skip
+    while high - low > rtol * high:
+        middle = math.sqrt(low * high)
+        low, high = (low, middle) if planar(middle) else (middle, high)
+    return PlanarDamping(high, "found",
+                         f"the ball stays planar over the band for n_eta >= {high:.4g} 1/s "
+                         f"(not at {low:.4g} 1/s)")  # fmt: skip
