@@ -17,7 +17,13 @@ from .studies.linear import (
     linear_response,
 )
 from .studies.optimal import TuningResult, tune
-from .studies.response import FrequencyResponse, continuation, frequency_response
+from .studies.response import (
+    FrequencyResponse,
+    ResponseExtreme,
+    continuation,
+    frequency_response,
+    response_extreme,
+)
 from .studies.sliding import (
     SlidingPeakSweep,
     SlidingSimulation,
@@ -84,6 +90,8 @@ __all__ = [
     "steady_state_sweep",
     "FrequencyResponse",
     "frequency_response",
+    "ResponseExtreme",
+    "response_extreme",
     "SpatialRun",
     "simulate_spatial",
     "SpatialSteadyState",

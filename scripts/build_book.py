@@ -465,7 +465,12 @@ def _mark_intro(source, path):
         f"`{Path(path).name}` (`make book PARAMS=...`), not for the paper's system. "
         "{glue:text}`executed/02_linear_afc.ipynb::absorber_setting:s`\n```\n"
     )
-    paper_line = "- {doc}`results`: every number the paper prints beside ours, in one table."
+    paper_line = (
+        "- {doc}`results`: every number the paper prints beside ours, in one table, with the\n"
+        "  paper's claims, its errata and where each of its figures is redrawn."
+    )
+    if paper_line not in rest:
+        raise ValueError(f"{intro}: the line on the results page is not there to replace")
     rest = rest.replace(paper_line, "- {doc}`results`: this system's main numbers in one table.")
     start, end = "<!-- key findings", "<!-- end of key findings -->"
     if start in rest and end in rest:  # the paper's findings; this system's: its results page

@@ -147,6 +147,21 @@ async () => {
     widgets: document.querySelectorAll('.jupyter-widgets.widget-slider, .widget-slider').length,
     widgetErrors: (document.body.innerText.match(/Error (displaying|rendering) widget[^\\n]*/g)
                    || []),
+    // what a reader must never see: raw stderr, tracebacks, progress bars
+    rawOutputs: Array.from(document.querySelectorAll(
+        '.output.stderr, .output.traceback, .output.error, .widget-progress, progress'))
+        .map(e => e.className || e.tagName),
+    allText: document.body.innerText,
+    // figures: every plotted image (not a widget's) in a figure with a numbered caption
+    unnumberedFigures: Array.from(document.querySelectorAll(
+        '.cell_output img, figure img'))
+        .filter(i => !i.closest('.jupyter-widgets, mjx-container'))
+        .filter(i => {
+          const figure = i.closest('figure');
+          return !(figure && figure.querySelector('figcaption .caption-number'));
+        })
+        .map(i => (i.getAttribute('src') || i.tagName).slice(0, 80)),
+    collapsedInputs: document.querySelectorAll('details.above-input:not([open])').length,
   };
 }
 """
@@ -157,6 +172,10 @@ Array.from(document.querySelectorAll('script[type="application/vnd.jupyter.widge
      .every(s => s.parentElement.querySelector('.widget-subarea > .jupyter-widgets'))
 """
 
+# A progress bar (tqdm's text form) or a traceback, anywhere in the page's text.
+PROGRESS_BAR = re.compile(r"\d+%\|[^|\n]{0,80}\|\s*\d+/\d+")
+TRACEBACK = re.compile(r"Traceback \(most recent call last\)|\b\w*Warning: ")
+
 # Raw TeX left in the text a reader sees (code and rendered math removed first).
 RAW_TEX = re.compile(r"\\\(|\\\)|\\\[|\\\]|\$\$|\\[A-Za-z]{2,}")
 
@@ -166,8 +185,9 @@ def inspect_page(page, log, url, screenshot=None, timeout_ms=60_000):
 
     Checks: no request outside the server, no failed request, no console error,
     every image loaded, every math element typeset by MathJax with no error and no
-    raw TeX left in the text, and saved widget states rendered. Takes a full-page
-    screenshot to ``screenshot`` when given.
+    raw TeX left in the text, saved widget states rendered, no stderr, traceback,
+    warning or progress bar shown, and every plotted figure in a numbered caption.
+    Takes a full-page screenshot to ``screenshot`` when given.
     """
     page.goto(url, wait_until="networkidle", timeout=timeout_ms)
     page.wait_for_function(
@@ -200,4 +220,10 @@ def inspect_page(page, log, url, screenshot=None, timeout_ms=60_000):
     if state["widgetState"] and not page.query_selector(".jupyter-widgets"):
         problems.append("saved widget state but no widget rendered")
     problems += [f"widget error: {e}" for e in state["widgetErrors"]]
+    problems += [f"raw output shown ({kind})" for kind in state["rawOutputs"]]
+    bars = PROGRESS_BAR.findall(state["allText"])
+    problems += [f"progress bar in the text: {m!r}" for m in bars]
+    problems += [f"traceback or warning in the text: {m!r}"
+                 for m in set(TRACEBACK.findall(state["allText"]))]  # fmt: skip
+    problems += [f"figure without a numbered caption: {f}" for f in state["unnumberedFigures"]]
     return problems, state

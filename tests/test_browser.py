@@ -131,8 +131,34 @@ def _broken_copy(built_site, tmp_path, page, old, new):
         ),
         ("</body>", "<script>undefined_function()</script></body>", "console error"),
         ("</article>", "<p>left over: \\omega_1 = \\frac{a}{b}</p></article>", "raw TeX"),
+        (
+            "</article>",
+            "<pre>frequencies:  40%|████      | 24/61 [00:03&lt;00:05]</pre></article>",
+            "progress bar",
+        ),
+        (
+            "</article>",
+            "<pre>Traceback (most recent call last):\n  File x</pre></article>",
+            "traceback",
+        ),
+        (
+            "</article>",
+            '<div class="output stderr"><pre>RuntimeWarning: overflow</pre></div></article>',
+            "raw output shown",
+        ),
+        ('<span class="caption-number">', '<span class="caption-gone">', "numbered caption"),
     ],
-    ids=["math-error", "missing-image", "outside-request", "script-error", "raw-tex"],
+    ids=[
+        "math-error",
+        "missing-image",
+        "outside-request",
+        "script-error",
+        "raw-tex",
+        "progress-bar",
+        "traceback",
+        "stderr",
+        "unnumbered-figure",
+    ],  # fmt: skip
 )
 def test_the_checks_catch_a_broken_page(built_site, browser, tmp_path, old, new, expected):
     page_name = "executed/02_linear_afc.html"
@@ -162,3 +188,56 @@ def test_every_chapter_offers_its_executed_notebook(built_site):
         notebook = json.loads((page.parent / links[0]).resolve().read_text())
         outputs = [o for c in notebook["cells"] if c["cell_type"] == "code" for o in c["outputs"]]
         assert outputs, f"{links[0]} has no outputs"
+
+
+def _hidden_inputs(notebook_path):
+    """Cells of an executed notebook whose input the book collapses (tag ``hide-input``)."""
+    import json
+
+    cells = json.loads(Path(notebook_path).read_text())["cells"]
+    return sum("hide-input" in c.get("metadata", {}).get("tags", []) for c in cells)
+
+
+def test_code_inputs_are_collapsed_where_intended(built_site, browser):
+    """Every cell tagged hide-input shows its code only on a click, and no other does."""
+    pages = sorted((built_site / "executed").glob("*.html"))
+    assert pages
+    wrong = {}
+    with serve(built_site) as base:
+        for html in pages:
+            intended = _hidden_inputs(built_site / "_sources" / "executed" / f"{html.stem}.ipynb")
+            page, log = open_page(browser, base)
+            try:
+                _, state = inspect_page(page, log, base + f"executed/{html.name}")
+            finally:
+                page.context.close()
+            if state["collapsedInputs"] != intended:
+                wrong[html.stem] = (state["collapsedInputs"], intended)
+    assert not wrong, f"collapsed inputs shown against intended: {wrong}"
+
+
+def _content_pages(built_site):
+    return [p for p in sorted(built_site.glob("**/*.html"))
+            if not p.relative_to(built_site).as_posix().startswith("_")]  # fmt: skip
+
+
+def test_every_citation_resolves_to_a_dated_reference(built_site):
+    """Each citation links to an entry of the references page; no entry lacks its year."""
+    references = (built_site / "references.html").read_text("utf-8")
+    entries = dict(re.findall(
+        r'<div class="citation" id="([^"]+)" role="doc-biblioentry">(.*?)</div>', references, re.S
+    ))  # fmt: skip
+    assert len(entries) >= 10
+    undated = [key for key, text in entries.items() if "n.d." in text]
+    assert not undated, f"references without a date: {undated}"
+    citations = 0
+    for page in _content_pages(built_site):
+        text = page.read_text("utf-8")
+        for span in re.findall(r'<span class="bibtex-citation"[^>]*>(.*?)</span>', text, re.S):
+            targets = re.findall(r'href="[^"]*references\.html#([^"]+)"', span)
+            assert targets, f"{page.name}: a citation without a link: {span[:120]}"
+            assert all(t in entries for t in targets), f"{page.name}: unresolved {targets}"
+            assert "n.d." not in span, f"{page.name}: an undated citation {span[:120]}"
+            citations += 1
+        assert "[?]" not in text or page.name == "search.html", f"{page.name}: unresolved [?]"
+    assert citations >= 10

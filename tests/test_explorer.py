@@ -28,7 +28,10 @@ def test_starts_at_the_papers_system(explorer):
     assert set(explorer.sliders) == set(SLIDERS) == {"nu", "omega0", "n_x", "f0", "rbar", "n_eta"}
     assert explorer.results["peak"] == pytest.approx(1.02994, abs=1e-5)
     assert explorer.results["bare_peak"] == pytest.approx(3.774082, abs=1e-6)
-    assert explorer.results["nonlinear_peak"] == pytest.approx(1.39, abs=0.01)
+    # the book's one value for the nonlinear peak, whatever the explorer's grid
+    fine = bva_lib.frequency_response(bva_lib.PAPER, np.linspace(1.25, 1.4, 301))
+    assert explorer.results["nonlinear_peak"] == pytest.approx(np.max(fine.x_amplitude), rel=1e-5)
+    assert explorer.results["mu_max"] == pytest.approx(np.max(fine.mu_max), rel=1e-5)
     assert explorer.linear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
     assert explorer.nonlinear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
 

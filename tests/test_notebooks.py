@@ -266,7 +266,8 @@ def test_results_page_lists_every_paper_value_with_glued_numbers(
     from bva_lib.faces.paper import PAPER_VALUES
 
     source = (ROOT / "book" / "results.md").read_text()
-    comparison = source.split("\n## ")[0]  # the table of numbers, before the errata
+    # the table of printed numbers, its own section before the claims and the errata
+    comparison = source.split("\n## The printed numbers\n")[1].split("\n## ")[0]
     rows = re.findall(r"^\|(.+)\|$", comparison, flags=re.M)[2:]
     page = re.sub(r"<[^>]+>", "", (built_site / "results.html").read_text())
     for key, value in PAPER_VALUES.items():
@@ -277,7 +278,7 @@ def test_results_page_lists_every_paper_value_with_glued_numbers(
     pasted = re.findall(r"executed/(\w+)\.ipynb::((?:paper|nonlinear)_\w+?):([.+\w]+)`",
                         comparison)  # fmt: skip
     ours = [(d, n, f) for d, n, f in pasted if not n.endswith(("_diff", "_agrees"))]
-    assert len(ours) == len(rows) == len(PAPER_VALUES) + 2
+    assert len(ours) == len(rows) == len(PAPER_VALUES)
     for doc, name, fmt in ours:
         glued = build_book.glued_values(executed_notebooks[doc])
         value = glued[name]
@@ -292,6 +293,48 @@ def test_results_page_lists_every_paper_value_with_glued_numbers(
             else "no"
         )
         assert format(value, fmt) in page and format(diff, "+.2e") in page, (doc, name)
+
+
+def test_results_page_claims_figures_and_nonlinear_numbers(built_site, executed_notebooks,
+                                                           build_book):  # fmt: skip
+    """The paper's claims in words, judged by a second route; its figures; no verdict on
+    the nonlinear numbers the paper never computed."""
+    import numpy as np
+
+    import bva_lib
+    from bva_lib.studies.materials import FRICTION_PAIRS
+
+    html = (built_site / "results.html").read_text()
+    article = re.search(r"<article.*?</article>", html, flags=re.S).group(0)  # not the menus
+    page = re.sub(r"<[^>]+>", "", article).replace("\u2019", "'")
+    claims = page.split("The paper's claims in words")[1].split("Beyond the paper's linear")[0]
+    # Fig. 4: two maxima, each 1.03 m at the paper's precision
+    heights = [peak.amplitude for peak in bva_lib.linear_peaks(bva_lib.PAPER)]
+    glued = build_book.glued_values(executed_notebooks["02_linear_afc"])
+    expected = "yes" if len(heights) == 2 and all(round(h, 2) == 1.03 for h in heights) else "no"
+    assert glued["paper_equal_maxima_agrees"] == expected == "yes"
+    # Fig. 8: the ball keeps contact at omega2 (a steady state integrated here)
+    omega2 = bva_lib.fixed_point_frequencies(bva_lib.PAPER)[1]
+    steady = bva_lib.steady_state(bva_lib.PAPER, omega2)
+    glued = build_book.glued_values(executed_notebooks["06_contact_reaction"])
+    assert glued["paper_contact_agrees"] == ("yes" if steady.normal_min > 0 else "no") == "yes"
+    # the friction pairs: steel on steel alone exceeds what rolling needs in the band
+    response = bva_lib.frequency_response(bva_lib.PAPER, np.linspace(1.1, 1.45, 141))
+    steel = next(p for p in FRICTION_PAIRS if p.name == "steel on steel")
+    glued = build_book.glued_values(executed_notebooks["05_friction_frequency"])
+    assert steel.mu_static > np.nanmax(response.mu_max)
+    assert glued["paper_pairs_agrees"] == "no"
+    assert claims.count("yes") >= 2 and "computed" in claims
+    # the concordance: each of the paper's eight figures with a numbered figure of the book
+    figures = page.split("The paper's figures in this book")[1].split("The paper's errata")[0]
+    for n in range(1, 9):
+        row = re.search(rf"Fig\. {n}\b(.*?)\n\s*\n", figures, flags=re.S)
+        assert row and re.search(r"Figure \d+\.\d+", row.group(1)), n
+    # the nonlinear numbers: beside the linear ones, without an agreement verdict
+    beyond = page.split("Beyond the paper's linear model")[1].split("The paper's figures")[0]
+    nonlinear = build_book.glued_values(executed_notebooks["07_nonlinear_afc"])
+    assert f"{nonlinear['nonlinear_peak_tuned']:.4f}" in beyond
+    assert "yes" not in beyond
 
 
 def test_the_results_page_and_chapter_07_say_where_the_ball_leaves_its_plane(

@@ -13,6 +13,7 @@ from bva_lib import (
     ball_free_frequency,
     frequency_response,
     linear_amplitude,
+    response_extreme,
     rhs,
     steady_state,
 )
@@ -180,3 +181,47 @@ def test_backbone_limits_and_inverse():
     )
     with pytest.raises(ValueError, match="eta_amplitude"):
         ball_free_frequency(PAPER, 3.5)
+
+
+@pytest.mark.parametrize("quantity", ["x_amplitude", "mu_max", "normal_min"])
+def test_refined_extreme_does_not_depend_on_the_grid(quantity):
+    coarse = frequency_response(PAPER, np.linspace(1.0, 1.6, 21), check_from_rest=False)
+    fine = frequency_response(PAPER, np.linspace(1.0, 1.6, 201), check_from_rest=False)
+    a = response_extreme(PAPER, coarse, quantity)
+    b = response_extreme(PAPER, fine, quantity)
+    assert a.refined and b.refined
+    assert a.value == pytest.approx(b.value, rel=1e-10)
+    assert a.omega == pytest.approx(b.omega, abs=1e-4)
+    # the refinement only ever improves on the grid
+    sign = -1 if quantity == "normal_min" else 1
+    assert sign * b.value >= np.nanmax(sign * getattr(fine, quantity))
+
+
+def test_refined_peak_against_the_time_domain():
+    response = frequency_response(PAPER, np.linspace(1.0, 1.6, 25), check_from_rest=False)
+    peak = response_extreme(PAPER, response)
+    at = steady_state(PAPER, peak.omega, tol=1e-8)
+    assert at.x_amplitude == pytest.approx(peak.value, rel=1e-6)
+    for side in (-3e-3, 3e-3):  # a maximum: lower on either side, by integration too
+        beside = steady_state(PAPER, peak.omega + side, tol=1e-8)
+        assert beside.x_amplitude < peak.value
+
+
+def test_extreme_at_the_edge_or_without_numbers_is_not_refined():
+    rising = frequency_response(PAPER, np.linspace(1.0, 1.1, 9), check_from_rest=False)
+    edge = response_extreme(PAPER, rising)
+    assert not edge.refined and edge.omega == pytest.approx(1.1)
+    assert edge.value == rising.x_amplitude[-1]
+    strong = dataclasses.replace(PAPER, f0=0.5 * PAPER.g)
+    gone = frequency_response(strong, [1.3, 1.35], check_from_rest=False)
+    assert not gone.valid.any()
+    none = response_extreme(strong, gone)
+    assert math.isnan(none.value) and not none.refined
+
+
+def test_extreme_of_an_unknown_quantity():
+    response = frequency_response(PAPER, [1.2, 1.3, 1.4], check_from_rest=False)
+    with pytest.raises(ValueError, match="quantity"):
+        response_extreme(PAPER, response, "speed")
+    with pytest.raises(ValueError, match="xatol"):
+        response_extreme(PAPER, response, xatol=0.0)

@@ -110,3 +110,13 @@ def test_comparison_table_uses_the_helper():
         "nonlinear_omega1_diff",
         "nonlinear_omega1_agrees",
     ]
+
+
+def test_status_line_is_markdown_text_with_full_sentences():
+    from bva_lib.faces.tables import status_line
+
+    line = status_line("The run from rest", "integrated to 200 s", "converged after 40 periods.")
+    assert line._repr_markdown_() == (
+        "**The run from rest.** Integrated to 200 s. Converged after 40 periods."
+    )
+    assert str(status_line("Empty", "")) == "**Empty.** "

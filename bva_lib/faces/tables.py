@@ -10,7 +10,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["MarkdownTable", "markdown_table"]
+__all__ = ["MarkdownTable", "markdown_table", "MarkdownText", "status_line"]
 
 _SEPARATORS = {
     None: "---",
@@ -155,3 +155,52 @@ def markdown_table(rows, headers, align=None, formats=None):
     ]
     lines += ["| " + " | ".join(row) + " |" for row in cells]
     return MarkdownTable(headers, cells, "\n".join(lines))
+
+
+class MarkdownText:
+    """A line of Markdown, displayed as text by Jupyter and myst-nb (not as raw output).
+
+    Attributes
+    ----------
+    text : str
+        The Markdown source.
+    """
+
+    def __init__(self, text):
+        self.text = str(text)
+
+    def _repr_markdown_(self):
+        return self.text
+
+    def __str__(self):
+        return self.text
+
+    def __repr__(self):
+        return f"MarkdownText({self.text!r})"
+
+
+def status_line(label, *sentences):
+    """One line of the book saying how a computation ended: a bold label, then sentences.
+
+    The solvers report their outcome in a sentence (``message``); a cell that shows it
+    ends with this instead of printing it, so the page shows it as text.
+
+    Parameters
+    ----------
+    label : str
+        What ended, for example ``"The run from rest"``.
+    *sentences : str
+        The solvers' messages; each is capitalised and ends with a full stop.
+
+    Returns
+    -------
+    MarkdownText
+    """
+    parts = []
+    for sentence in sentences:
+        sentence = str(sentence).strip()
+        if not sentence:
+            continue
+        sentence = sentence[0].upper() + sentence[1:]
+        parts.append(sentence if sentence.endswith((".", "!", "?")) else sentence + ".")
+    return MarkdownText(f"**{label}.** " + " ".join(parts))

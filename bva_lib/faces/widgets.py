@@ -53,7 +53,7 @@ from ..studies.nonlinear_tuning import (
     settling_periods,
 )
 from ..studies.optimal import METHOD_NAMES, METHODS, peak_amplitude, tune
-from ..studies.response import frequency_response
+from ..studies.response import frequency_response, response_extreme
 from ..studies.tuning import fixed_point_frequencies
 from ..system import validation
 from ..system.params import PAPER, G, Params, units
@@ -540,8 +540,9 @@ class Explorer:
                 "to integrate here): the periodic orbits are shown"
             )
         self.results.update(
-            nonlinear_peak=float(np.max(response.x_amplitude[valid])) if valid.any() else math.nan,
-            mu_max=float(np.max(response.mu_max[valid])) if valid.any() else math.nan,
+            # refined between the frequencies, as in every chapter (bva_lib.response_extreme)
+            nonlinear_peak=response_extreme(params, response).value,
+            mu_max=response_extreme(params, response, "mu_max").value,
             nonlinear_valid=bool(valid.all()),
             nonlinear_notes=notes,
             off_plane=_spans(omega, off_plane),

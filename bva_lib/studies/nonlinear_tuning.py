@@ -31,6 +31,7 @@ from .response import (
     NORMAL_MARGIN,
     SOLVER_FAILED,
     frequency_response,
+    response_extreme,
 )
 from .tuning import fixed_point_frequencies
 
@@ -446,8 +447,9 @@ def nonlinear_peak(params, band=None, n_omega=81, *, max_iter=30, planar=False):
     """Largest steady-state carrier amplitude of the nonlinear model over a band.
 
     The frequency response is computed on ``n_omega`` frequencies of the band
-    (default 0.8 to 1.25 omega0) and its maximum refined by a parabola through the
-    three samples around it. Where several stable solutions coexist the larger is
+    (default 0.8 to 1.25 omega0) and its maximum refined between them along the
+    solution curve (:func:`bva_lib.response_extreme`, the routine every chapter takes
+    its peaks from). Where several stable solutions coexist the larger is
     taken (the conservative choice). If the motion leaves the model's domain
     anywhere in the band the peak is ``inf``; if the solver fails anywhere it is NaN,
     and ``status`` and ``message`` tell the two apart.
@@ -491,16 +493,8 @@ def nonlinear_peak(params, band=None, n_omega=81, *, max_iter=30, planar=False):
             where = _frequencies_text(omega, leaves)
             return NonlinearPeak(math.inf, math.nan, "not_planar",
                                  f"the ball leaves its plane at {where}", solves)  # fmt: skip
-    a = response.x_amplitude
-    i = int(np.argmax(a))
-    peak, at = float(a[i]), float(omega[i])
-    if 0 < i < len(a) - 1:
-        left, mid, right = a[i - 1], a[i], a[i + 1]
-        curvature = left - 2 * mid + right
-        if curvature < 0:
-            shift = 0.5 * (left - right) / curvature
-            step = omega[1] - omega[0]
-            peak, at = float(mid - 0.25 * (left - right) * shift), float(omega[i] + shift * step)
+    peak = response_extreme(params, response, "x_amplitude")
+    peak, at = peak.value, peak.omega
     return NonlinearPeak(peak, at, "ok", f"peak {peak:.6g} m at {at:.6g} rad/s", solves)
 
 

@@ -15,6 +15,7 @@ left the model's domain, or a solver failed.
 import dataclasses
 import math
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -33,6 +34,8 @@ __all__ = [
     "continuation",
     "FrequencyResponse",
     "frequency_response",
+    "ResponseExtreme",
+    "response_extreme",
     "OK",
     "EQUATOR",
     "DETACHED",
@@ -119,10 +122,14 @@ class BallHarmonicBalance(HarmonicBalance):
         Steps of the fourth-order Magnus integrator for the monodromy matrix.
     out_of_plane : bool
         Describe orbits with their out-of-plane Floquet multipliers too.
+    stability : bool
+        Describe orbits with their in-plane Floquet multipliers (default). Without,
+        ``multipliers`` is NaN and ``stable`` False: for refinements between orbits
+        already known to be stable, where only amplitudes and forces are read.
     """
 
     def __init__(self, params, harmonics=10, samples=None, fine=512, magnus_steps=64,
-                 out_of_plane=True):  # fmt: skip
+                 out_of_plane=True, stability=True):  # fmt: skip
         harmonics = validation.count("harmonics", harmonics, 1)
         self.params = params
 
@@ -136,6 +143,7 @@ class BallHarmonicBalance(HarmonicBalance):
         self.fine_tau = 2 * np.pi * np.arange(fine) / fine
         self.magnus_steps = validation.count("magnus_steps", magnus_steps, 2)
         self.out_of_plane = bool(out_of_plane)
+        self.stability = bool(stability)
 
     def linear_guess(self, omega):
         """Coefficients of the linearised steady state (a good start far from folds)."""
@@ -205,8 +213,11 @@ class BallHarmonicBalance(HarmonicBalance):
         mu_max = np.where(valid, -_refined_min(-np.where(valid[:, None], mu, 0.0)), np.nan)
         x_amplitude = (-_refined_min(-x) - _refined_min(x)) / 2
         eta_amplitude = (-_refined_min(-e) - _refined_min(e)) / 2
-        generator = self.variational_generator_batch(z, omega)
-        stability = floquet_batch(generator, 2 * np.pi / omega, self.magnus_steps)
+        unknown = np.full(4, np.nan + 0j)
+        stability = [SimpleNamespace(multipliers=unknown, stable=False)] * len(omega)
+        if self.stability:
+            generator = self.variational_generator_batch(z, omega)
+            stability = floquet_batch(generator, 2 * np.pi / omega, self.magnus_steps)
         out_of_plane = [None] * len(omega)
         if self.out_of_plane:
             out_of_plane = floquet_batch(self.out_of_plane_generator(z, omega),
@@ -639,3 +650,107 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
         messages=messages, coexisting=coexisting, orbits=all_orbits, branch=curve,
         out_of_plane_multiplier=columns["plane"], planar_stable=columns["plane"] < 1.0,
     )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ResponseExtreme:
+    """The largest (or smallest) value of a quantity over a frequency response.
+
+    Attributes
+    ----------
+    value : float
+        The extreme, in the quantity's unit; NaN when no frequency has numbers.
+    omega : float
+        Where it lies, rad/s.
+    refined : bool
+        True when it was refined between the frequencies of the response (the grid's
+        extreme is interior and its neighbours are stable orbits of the same curve);
+        False when it is the grid's own value (at the grid's edge, next to a frequency
+        without numbers, or from an integration off the curve).
+    message : str
+        One sentence on the result.
+    """
+
+    value: float
+    omega: float
+    refined: bool
+    message: str
+
+
+_EXTREMES = {"x_amplitude": 1, "eta_amplitude": 1, "mu_max": 1, "normal_min": -1}
+
+
+def response_extreme(params, response, quantity="x_amplitude", *, harmonics=10, xatol=1e-6):
+    """The extreme of a quantity over a frequency response, refined between its frequencies.
+
+    Every chapter that prints the peak of the nonlinear response (or the largest
+    friction, the widest swing, the smallest normal reaction over a band) takes it
+    from here, so that the value does not depend on the chapter's grid. The grid's
+    extreme over the frequencies with numbers is found first; when it is interior and
+    its two neighbours are stable periodic orbits, the quantity is maximised (or
+    minimised) over the interval between them along the continuation curve of the
+    response (bounded Brent search; at each trial frequency the orbit closest to the
+    grid's extreme is solved by Newton from the curve and described; the orbits between
+    two stable neighbours are taken as stable, their multipliers are not computed).
+
+    Parameters
+    ----------
+    params : Params
+        The system the response was computed for.
+    response : FrequencyResponse
+        From :func:`frequency_response` with the same ``harmonics``.
+    quantity : str
+        ``"x_amplitude"`` (m), ``"eta_amplitude"`` (rad) or ``"mu_max"`` (-), whose
+        largest value is sought, or ``"normal_min"`` (per m g), whose smallest is.
+    harmonics : int
+        Harmonics of the harmonic balance the response was computed with.
+    xatol : float
+        Tolerance of the refinement in frequency, rad/s.
+
+    Returns
+    -------
+    ResponseExtreme
+    """
+    from scipy.optimize import minimize_scalar
+
+    quantity = validation.choice("quantity", quantity, tuple(_EXTREMES))
+    xatol = validation.real("xatol", xatol, low=0.0, low_open=True, unit="rad/s")
+    sign = _EXTREMES[quantity]
+    values = np.where(response.valid, getattr(response, quantity), np.nan)
+    if not np.isfinite(values).any():
+        return ResponseExtreme(math.nan, math.nan, False,
+                               "no frequency of the response has numbers")  # fmt: skip
+    i = int(np.nanargmax(sign * values))
+    grid_value, omega = float(values[i]), response.omega
+    where = f"{grid_value:.6g} at {omega[i]:.6g} rad/s, on the grid"
+    on_grid = ResponseExtreme(grid_value, float(omega[i]), False, where)
+    interior = 0 < i < len(omega) - 1 and bool(response.valid[i - 1 : i + 2].all())
+    on_curve = (
+        interior
+        and bool(response.stable[i - 1 : i + 2].all())
+        and any(
+            abs(getattr(o, quantity) - grid_value) <= 1e-9 * max(abs(grid_value), 1e-12)
+            for o in response.orbits[i]
+        )
+    )
+    if not on_curve:
+        return on_grid
+    # between two stable neighbours of one curve: amplitudes and forces only
+    hb = BallHarmonicBalance(params, harmonics=harmonics, out_of_plane=False, stability=False)
+
+    def negated(w):
+        orbits, _ = _orbits_on(hb, response.branch, np.array([w]))
+        near = [o for o in orbits[0] if o.valid]
+        if not near:
+            return math.inf  # no orbit in the domain here: not the extreme
+        nearest = min(near, key=lambda o: abs(getattr(o, quantity) - grid_value))
+        return -sign * getattr(nearest, quantity)
+
+    low, high = sorted((float(omega[i - 1]), float(omega[i + 1])))
+    found = minimize_scalar(negated, bounds=(low, high), method="bounded",
+                            options={"xatol": xatol})  # fmt: skip
+    value = -sign * float(found.fun)
+    if not np.isfinite(found.fun) or sign * value < sign * grid_value:
+        return on_grid
+    return ResponseExtreme(value, float(found.x), True,
+                           f"{value:.6g} at {found.x:.6g} rad/s, refined")  # fmt: skip

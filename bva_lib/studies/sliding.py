@@ -741,3 +741,100 @@ def sliding_band_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, rolling=None, 
         valid=valid, converged=converged, rolling=used, status=status, periods=periods,
         max_periods=allowed_most,
     )  # fmt: skip
+
+
+# --- Each lining's peak refined between the frequencies of a sweep ----------------------
+
+__all__ += ["RefinedSlidingPeaks", "refined_sliding_peaks"]
+
+
+@dataclass(frozen=True)
+class RefinedSlidingPeaks:
+    """Each lining's peak carrier amplitude, refined between a sweep's frequencies.
+
+    The result of :func:`refined_sliding_peaks`; one entry per static coefficient.
+
+    Attributes
+    ----------
+    peak : ndarray, shape (n_mu,)
+        Largest steady carrier amplitude, m (NaN where the sweep has none).
+    omega_peak : ndarray, shape (n_mu,)
+        Where it lies, rad/s.
+    refined : ndarray of bool, shape (n_mu,)
+        True where the peak was refined; False where the sweep's own value is kept (its
+        largest amplitude at the band's edge, next to a frequency without a converged
+        steady state, or a trial integration that did not converge inside the domain).
+    evaluations : int
+        Steady states integrated for the refinement, in all.
+    """
+
+    peak: np.ndarray
+    omega_peak: np.ndarray
+    refined: np.ndarray
+    evaluations: int
+
+
+def refined_sliding_peaks(params, sweep, rolling_peak, *, xatol=3e-3, max_evaluations=10,
+                          **options):  # fmt: skip
+    """Each lining's peak of a :class:`SlidingBandSweep`, refined between its frequencies.
+
+    The peak of a lining over the sweep's frequencies depends on how finely the band is
+    sampled. Around each lining's largest amplitude, between its two neighbours, the
+    amplitude is maximised by a bounded Brent search in omega: by integrating the
+    sliding model from rest (:func:`steady_state_sliding`) where the ball slips at
+    either neighbour, or, where it sticks at all three frequencies, by taking the
+    rolling model's refined peak (``rolling_peak``) if it lies between them.
+
+    Parameters
+    ----------
+    params : Params
+    sweep : SlidingBandSweep
+    rolling_peak : ResponseExtreme
+        The rolling model's peak over the band, from :func:`bva_lib.response_extreme`.
+    xatol : float
+        Tolerance of the search in frequency, rad/s.
+    max_evaluations : int
+        Most integrations per lining.
+    **options
+        Passed to :func:`steady_state_sliding` (``tol``, ``chunk``, ``max_periods``...).
+
+    Returns
+    -------
+    RefinedSlidingPeaks
+    """
+    from scipy.optimize import minimize_scalar
+
+    xatol = validation.real("xatol", xatol, low=0.0, low_open=True, unit="rad/s")
+    max_evaluations = validation.count("max_evaluations", max_evaluations, 3)
+    peak, omega_peak = sweep.peak.copy(), sweep.omega_peak.copy()
+    refined = np.zeros(peak.shape, dtype=bool)
+    evaluations = 0
+    omega = sweep.omega
+    for i in range(len(sweep.mu_s)):
+        if not np.isfinite(peak[i]):
+            continue
+        j = int(np.argmax(np.where(sweep.valid[i], sweep.x_amplitude[i], -np.inf)))
+        if not (0 < j < len(omega) - 1 and sweep.converged[i, j - 1 : j + 2].all()):
+            continue
+        low, high = float(omega[j - 1]), float(omega[j + 1])
+        if sweep.rolling[i, j - 1 : j + 2].all():
+            if rolling_peak.refined and low <= rolling_peak.omega <= high:
+                peak[i], omega_peak[i], refined[i] = rolling_peak.value, rolling_peak.omega, True
+            continue
+        s, k = float(sweep.mu_s[i]), float(sweep.mu_k[i])
+        failed = []
+
+        def negated(w, s=s, k=k, failed=failed):
+            state = steady_state_sliding(params, w, s, k, **options)
+            if not (state.valid and state.converged):
+                failed.append(w)
+                return 0.0
+            return -state.x_amplitude
+
+        found = minimize_scalar(negated, bounds=(low, high), method="bounded",
+                                options={"xatol": xatol, "maxiter": max_evaluations})  # fmt: skip
+        evaluations += int(found.nfev)
+        if not failed and -found.fun >= peak[i]:
+            peak[i], omega_peak[i], refined[i] = -float(found.fun), float(found.x), True
+    return RefinedSlidingPeaks(peak=peak, omega_peak=omega_peak, refined=refined,
+                               evaluations=evaluations)  # fmt: skip
