@@ -26,7 +26,10 @@ def reader_texts(path):
 
 
 def page_faults(path):
-    """What must not be in a built page: stderr, errors, warnings, NaN or inf, progress bars.
+    """What must not be in a built page: stderr, errors, warnings, NaN or inf, progress bars,
+    and stray prints (printed output of a cell whose code the page collapses: raw text
+    without the code that explains it; such a cell glues its numbers into the prose or
+    shows a table or a status line instead).
 
     Returns
     -------
@@ -42,7 +45,15 @@ def page_faults(path):
             faults.append(f"progress bar in {where}")
         elif FAULTS.search(text):
             faults.append(f"{FAULTS.search(text).group(0)} in {where}")
-    widgets = json.loads(Path(path).read_text())["metadata"].get("widgets", {})
+    notebook = json.loads(Path(path).read_text())
+    for cell in notebook["cells"]:
+        if "hide-input" not in cell.get("metadata", {}).get("tags", []):
+            continue
+        for output in cell.get("outputs", []):
+            if output["output_type"] == "stream" and output["name"] == "stdout":
+                text = "".join(output["text"])[:200]
+                faults.append(f"stray print under collapsed code in {Path(path).stem}: {text!r}")
+    widgets = notebook["metadata"].get("widgets", {})
     for state in widgets.values():
         for model in state.get("state", {}).values():
             if model.get("model_name") in PROGRESS_MODELS:

@@ -144,7 +144,7 @@ def test_the_absorber_is_the_file_s_or_a_minimax_optimum(books, name):
     structure = system_params(name)
     p = structure.params
     message = glued(books[name][0]["02_linear_afc"])["absorber_setting"]
-    shown = re.search(r"rbar = ([\d.e+-]+) m, n_eta = ([\d.e+-]+) 1/s", message)
+    shown = re.search(r"R̄ = ([\d.e+-]+) m, n_η = ([\d.e+-]+) 1/s", message)
     assert float(shown[1]) == pytest.approx(p.rbar, rel=5e-4)
     assert float(shown[2]) == pytest.approx(p.n_eta, rel=5e-4)
     if structure.tuning is None:

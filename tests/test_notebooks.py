@@ -98,6 +98,10 @@ def test_page_faults_are_found(tmp_path):
                 "data": {"text/plain": "levels:  40%|####      | 2/5 [00:03<00:04, 1.5s/it]"}},
         "error": {"output_type": "error", "ename": "IndexError", "evalue": "x", "traceback": []},
     }  # fmt: skip
+    stray = {"cell_type": "code", "outputs": [clean], "metadata": {"tags": ["hide-input"]}}
+    path = tmp_path / "stray.ipynb"
+    path.write_text(json.dumps({"cells": [stray], "metadata": {}}))
+    assert page_faults(path) and "stray print" in page_faults(path)[0]
     for kind, output in outputs.items():
         notebook = {"cells": [{"cell_type": "code", "outputs": [output]}], "metadata": {}}
         path = tmp_path / f"{kind}.ipynb"

@@ -39,3 +39,23 @@ def test_the_system_diagram_names_every_part_of_the_paper_s_figure_1():
     cx, cy = ball.center
     assert math.hypot(cx, cy) + ball.radius == pytest.approx(1.0)
     assert math.degrees(math.atan2(-cx, -cy)) == pytest.approx(30.0)
+
+
+def test_a_family_of_curves_never_looks_alike_in_grey():
+    from bva_lib.faces.plots import family_styles
+
+    looks = family_styles(7)
+    pairs = {(look["ls"], look["marker"]) for look in looks}
+    assert len(pairs) == 7  # each member differs by line style or marker, not colour alone
+    grey = [float(np.dot(look["color"][:3], [0.299, 0.587, 0.114])) for look in looks]
+    assert all(a < b for a, b in zip(grey, grey[1:], strict=False))  # dark to light, in order
+    assert family_styles(0) == []
+
+
+def test_coinciding_curves_are_grouped():
+    from bva_lib.faces.plots import coinciding_groups
+
+    x = np.linspace(0.0, 1.0, 11)
+    curves = {"a": 1 + x, "b": (1 + x) * (1 + 1e-4), "c": 2 + x, "d": 1 + x + 0.1}
+    assert coinciding_groups(curves) == [["a", "b"], ["c"], ["d"]]
+    assert coinciding_groups(curves, rtol=1e-6) == [["a"], ["b"], ["c"], ["d"]]

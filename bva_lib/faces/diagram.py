@@ -110,18 +110,22 @@ def system_diagram(ax=None, eta=DRAWN_ETA):
                 arrowprops={"arrowstyle": "-", "lw": 0.8, "color": "black"})  # fmt: skip
     ax.plot([0, centre[0]], [0, centre[1]], color="black", lw=0.9)
     normal = np.array([-centre[1], centre[0]]) / rbar  # perpendicular to OC, to the left
-    label = centre / 2 - 0.17 * normal
+    # R - r beside the upper half of OC, on the side away from the angle, clear of the ball
+    label = 0.42 * centre - 0.15 * normal
     ax.text(label[0], label[1], r"$\bar R$", fontsize=11, ha="center", va="center")
-    # the ball's radius r, down and to the right of its centre
+    # the ball's radius r, down and to the right of its centre; its label inside the ball
     end = centre + r * np.array([math.cos(-0.9), math.sin(-0.9)])
     ax.plot([centre[0], end[0]], [centre[1], end[1]], color="black", lw=0.8)
-    ax.text(end[0] + 0.03, end[1] - 0.02, "$r$", fontsize=11)
-    # the angle eta between the vertical and OC
+    inside = centre + 0.55 * r * np.array([math.cos(-0.9 - 0.5), math.sin(-0.9 - 0.5)])
+    ax.text(inside[0], inside[1], "$r$", fontsize=11, ha="center", va="center")
+    # the angle eta between the vertical and OC, named outside its arc with a leader line
     angles = np.linspace(-math.pi / 2, -math.pi / 2 - eta, 40)
     ax.plot(0.22 * np.cos(angles), 0.22 * np.sin(angles), color="black", lw=0.9)
     middle = -math.pi / 2 - eta / 2
-    ax.text(0.3 * math.cos(middle), 0.3 * math.sin(middle), r"$\eta$", fontsize=12,
-            ha="center", va="center")  # fmt: skip
+    ax.annotate(r"$\eta$", xy=(0.22 * math.cos(middle), 0.22 * math.sin(middle)),
+                xytext=(0.2, -0.36), fontsize=12, ha="center", va="center",
+                arrowprops={"arrowstyle": "-", "lw": 0.6, "color": "black",
+                            "shrinkB": 0})  # fmt: skip
     # the contact point B and the normal n, from B towards O
     direction = centre / np.linalg.norm(centre)
     contact = R * direction

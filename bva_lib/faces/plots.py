@@ -9,7 +9,19 @@ import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["COLORS", "BOOK_STYLE", "use_book_style", "new_figure", "mark_point", "shade_intervals"]
+__all__ = [
+    "COLORS",
+    "BOOK_STYLE",
+    "FAMILY_LINESTYLES",
+    "FAMILY_MARKERS",
+    "use_book_style",
+    "new_figure",
+    "mark_point",
+    "shade_intervals",
+    "family_styles",
+    "label_curve",
+    "coinciding_groups",
+]
 
 COLORS = {
     "absorber": "#1f5fa8",  # with the ball absorber
@@ -19,6 +31,12 @@ COLORS = {
     "paper": "#000000",  # values printed in the paper
     "nonlinear": "#6a3d9a",
 }
+
+FAMILY_LINESTYLES = ("-", "--", "-.", ":")
+"""Line styles cycled through the members of a family of curves (see :func:`family_styles`)."""
+
+FAMILY_MARKERS = ("o", "s", "^", "v", "D", "x", "P", "*")
+"""Markers given in turn to the members of a family of curves (see :func:`family_styles`)."""
 
 BOOK_STYLE = {
     "figure.figsize": (7.0, 4.2),
@@ -81,3 +99,116 @@ def shade_intervals(ax, t, mask, label, color=COLORS["bare"], alpha=0.15):
         if mask[idx[0]]:
             ax.axvspan(t[idx[0]], t[idx[-1]], color=color, alpha=alpha, lw=0, label=label)
             label = None
+
+
+def family_styles(count, cmap="viridis", span=(0.0, 0.85), markevery=0.1, ms=5):
+    """Looks for a family of curves that differ by one parameter, readable in grey print.
+
+    Each member gets a shade of ``cmap`` (dark to light, so the shade still orders the
+    family in grey print), a line style from :data:`FAMILY_LINESTYLES` and a marker from
+    :data:`FAMILY_MARKERS`, so that two members never look alike without colour.
+
+    Parameters
+    ----------
+    count : int
+        Number of curves in the family.
+    cmap : str
+        Matplotlib colour map the shades are taken from.
+    span : tuple of float
+        The part of the colour map used, from the first member to the last.
+    markevery : float or None
+        Spacing of the markers along each curve as a fraction of the axes' diagonal; the
+        members' markers are staggered so that curves that run together do not put their
+        markers on one another. None: a marker on every point (for curves of few points).
+    ms : float
+        Marker size, points.
+
+    Returns
+    -------
+    list of dict
+        Keyword arguments for :meth:`matplotlib.axes.Axes.plot`, one dict per member.
+    """
+    shades = plt.get_cmap(cmap)(np.linspace(*span, count)) if count else []
+    looks = []
+    for k, shade in enumerate(shades):
+        look = {
+            "color": shade,
+            "ls": FAMILY_LINESTYLES[k % len(FAMILY_LINESTYLES)],
+            "marker": FAMILY_MARKERS[k % len(FAMILY_MARKERS)],
+            "ms": ms,
+        }
+        if markevery is not None:
+            look["markevery"] = (markevery * k / max(count, 1), markevery)
+        looks.append(look)
+    return looks
+
+
+def label_curve(ax, x, y, text, at="max", offset=(0, 4), **kwargs):
+    """Write ``text`` beside a curve (a direct label instead of a legend entry).
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    x, y : array_like
+        The curve; NaN where it is cut.
+    text : str
+    at : {"max", "end", "start"} or float
+        Where: at the curve's highest finite point, its last or first finite point, or the
+        finite point nearest this abscissa.
+    offset : tuple of float
+        Shift of the text from that point, points.
+    **kwargs
+        Passed to :meth:`matplotlib.axes.Axes.annotate` (fontsize, ha, va, color, ...).
+
+    Returns
+    -------
+    matplotlib Text or None
+        None where the curve has no finite point.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    finite = np.flatnonzero(np.isfinite(x) & np.isfinite(y))
+    if not finite.size:
+        return None
+    if at == "max":
+        i = finite[np.argmax(y[finite])]
+    elif at == "end":
+        i = finite[-1]
+    elif at == "start":
+        i = finite[0]
+    else:
+        i = finite[np.argmin(np.abs(x[finite] - at))]
+    options = {"fontsize": 8.5, "ha": "center", "va": "bottom", "textcoords": "offset points"}
+    options.update(kwargs)
+    return ax.annotate(text, (x[i], y[i]), xytext=offset, **options)
+
+
+def coinciding_groups(curves, rtol=2e-3):
+    """Group the curves that coincide (to ``rtol``) at every point, to plot each group once.
+
+    Parameters
+    ----------
+    curves : dict
+        Name to array of values, all on the same abscissa.
+    rtol : float
+        Largest relative difference between two curves that are said to coincide, about a
+        line width in a figure.
+
+    Returns
+    -------
+    list of list
+        The names, grouped, in the order of ``curves``; a curve that coincides with no
+        other is a group of one.
+    """
+    groups = []
+    for name, values in curves.items():
+        values = np.asarray(values, dtype=float)
+        for group in groups:
+            first = np.asarray(curves[group[0]], dtype=float)
+            if first.shape == values.shape and np.allclose(
+                values, first, rtol=rtol, atol=0.0, equal_nan=True
+            ):
+                group.append(name)
+                break
+        else:
+            groups.append([name])
+    return groups

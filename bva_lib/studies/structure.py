@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from ..system import validation
 from ..system.params import PAPER, read_params_file, system_from
-from .optimal import METHODS, tune
+from .optimal import METHOD_NAMES, METHODS, tune
 
 __all__ = [
     "DEFAULT_TUNING",
@@ -158,8 +158,8 @@ def structure_from(system=None, base=None):
         same = all(getattr(params, k) == getattr(PAPER, k) for k in ("rbar", "n_eta"))
         where = "the paper's" if same else "the given"
         message = (
-            f"The absorber is {where} setting: rbar = {params.rbar:.4g} m, "
-            f"n_eta = {params.n_eta:.4g} 1/s."
+            f"The absorber is {where} setting: R̄ = {params.rbar:.4g} m, "
+            f"n_η = {params.n_eta:.4g} 1/s."
         )
         return Structure(params, None, message)
     start = _classical_start(params)
@@ -168,8 +168,8 @@ def structure_from(system=None, base=None):
     params = dataclasses.replace(start, rbar=tuned.rbar, n_eta=tuned.n_eta)
     check_structure(params)
     message = (
-        f"The absorber is tuned for this structure by the {method} method: "
-        f"rbar = {params.rbar:.4g} m, n_eta = {params.n_eta:.4g} 1/s."
+        f"The absorber is tuned for this structure by the {METHOD_NAMES[method]} method: "
+        f"R̄ = {params.rbar:.4g} m, n_η = {params.n_eta:.4g} 1/s."
     )
     return Structure(params, method, message)
 
