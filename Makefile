@@ -22,8 +22,8 @@ help:
 	@echo "            minute): no notebooks, no book build, no browser"
 	@echo "make explore  serve the parameter explorer (Voila) on http://localhost:$(EXPLORE_PORT)/"
 	@echo "make lab    JupyterLab on the notebooks, with the project's environment"
-	@echo "make bench  time the nonlinear frequency response against brute force, and"
-	@echo "            the whole book for the structures in examples/family/"
+	@echo "make bench  time the whole pipeline (notebooks, book, PARAMS rebuild, explorer,"
+	@echo "            frequency_response against brute force, site size): _build/bench/bench.json"
 	@echo "make format reformat the code with ruff"
 	@echo "make clean  remove generated files (the venv stays)"
 
@@ -70,8 +70,7 @@ lab: $(PKG_STAMP)
 		--ServerApp.root_dir=notebooks
 
 bench: $(PKG_STAMP)
-	$(BIN)/python benchmarks/bench_frequency_response.py
-	$(BIN)/python benchmarks/bench_family_books.py
+	$(BIN)/python benchmarks/bench.py
 
 format: $(PKG_STAMP)
 	$(BIN)/ruff format $(LINTED)

@@ -35,6 +35,7 @@ import importlib.util
 import json
 import math
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -70,16 +71,31 @@ def source_notebooks(folder=NOTEBOOKS):
     return sorted(Path(folder).glob("[0-9][0-9]_*.ipynb"))
 
 
-def _hide_injected_parameters(path):
-    """Collapse papermill's injected-parameters cell in the book (tag ``hide-cell``)."""
+def _cpu_seconds():
+    """Processor time of this process and of its finished children (the kernels), s."""
+    own, children = (
+        resource.getrusage(resource.RUSAGE_SELF),
+        resource.getrusage(resource.RUSAGE_CHILDREN),
+    )
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def _hide_injected_parameters(path, cpu_seconds=None):
+    """Collapse papermill's injected-parameters cell in the book (tag ``hide-cell``).
+
+    ``cpu_seconds``, the processor time of the execution (kernel included), is recorded
+    in the notebook's metadata as ``bva.cpu_s`` (for ``make bench``).
+    """
     notebook = json.loads(path.read_text())
+    if cpu_seconds is not None:
+        notebook["metadata"].setdefault("bva", {})["cpu_s"] = round(cpu_seconds, 2)
     changed = False
     for cell in notebook["cells"]:
         tags = cell.setdefault("metadata", {}).setdefault("tags", [])
         if "injected-parameters" in tags and "hide-cell" not in tags:
             tags.append("hide-cell")
             changed = True
-    if changed:
+    if changed or cpu_seconds is not None:
         path.write_text(json.dumps(notebook, indent=1, ensure_ascii=False) + "\n")
 
 
@@ -112,6 +128,7 @@ def _execute_one(notebook, target, parameters, timeout, sockets=None):
     # started at the same moment by other processes could otherwise pick the same port.
     own = sockets is None
     sockets = Path(tempfile.mkdtemp(prefix="bva-kernel-")) if own else Path(sockets)
+    cpu_before = _cpu_seconds()
     config = Config({"KernelManager": {"transport": "ipc", "ip": str(sockets / "kernel")}})
     try:
         papermill.execute_notebook(
@@ -132,7 +149,7 @@ def _execute_one(notebook, target, parameters, timeout, sockets=None):
     finally:
         if own:
             shutil.rmtree(sockets, ignore_errors=True)
-    _hide_injected_parameters(Path(target))
+    _hide_injected_parameters(Path(target), cpu_seconds=_cpu_seconds() - cpu_before)
 
 
 FAILED_EXIT = 3  # the exit status of ``--execute-one`` when the notebook raised
@@ -308,12 +325,28 @@ def build_site(source_dir, html_dir, config=CONFIG):
             sys.stderr.write(result.stdout[-20000:] + result.stderr[-20000:])
             raise RuntimeError(f"jupyter-book build of {source_dir} failed")
         built = staging / "_build" / "html"
+        _prune_site(built)
         if html_dir.exists():
             shutil.rmtree(html_dir)
         built.rename(html_dir)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     return html_dir / "index.html"
+
+
+def _prune_site(html_dir):
+    """Remove what the theme copies into a site but no page loads.
+
+    Source maps of its scripts and styles (``*.map``, for debugging the theme), its
+    message catalogues (``_static/locales``, read when the HTML is written, not by the
+    browser) and the older font formats of its icon font (ttf; every current browser
+    reads the woff2 the style sheet names first). The browser tests check that no page
+    asks for any of them.
+    """
+    static = Path(html_dir) / "_static"
+    for path in list(static.rglob("*.map")) + list(static.rglob("webfonts/*.ttf")):
+        path.unlink()
+    shutil.rmtree(static / "locales", ignore_errors=True)
 
 
 def notebook_parameters(notebook, system):

@@ -47,14 +47,25 @@ class Package:
         return f"{self.name.lstrip('@').replace('/', '-')}-{self.version}.tgz"
 
 
-FONTS = ("woff2", "woff", "ttf", "eot", "svg")
+FONTS = ("woff2", "woff")
 
 PACKAGES = (
     Package(
         "mathjax",
         "3.2.2",
         "sha512-Bt+SSVU8eBG27zChVewOicYs7Xsdt40qm4+UpHyX7k0/O9NliPc+x77k1/FEsPsjKPZGJvtRZM1vO+geW0OhGw==",
-        {"package/es5": "mathjax", "package/LICENSE": "mathjax/LICENSE"},
+        {
+            # the combined component the pages load, the TeX extensions it may autoload
+            # (boldsymbol, ...), its fonts (woff, which every browser reads), and the
+            # menu's accessibility and user-interface modules; not the speech engine,
+            # the other combined components or the other font formats
+            "package/es5/tex-mml-chtml.js": "mathjax/tex-mml-chtml.js",
+            "package/es5/input/tex/extensions": "mathjax/input/tex/extensions",
+            "package/es5/output/chtml/fonts/woff-v2": "mathjax/output/chtml/fonts/woff-v2",
+            "package/es5/a11y": "mathjax/a11y",
+            "package/es5/ui": "mathjax/ui",
+            "package/LICENSE": "mathjax/LICENSE",
+        },
     ),
     Package(
         "requirejs",
@@ -71,7 +82,16 @@ PACKAGES = (
             # the widget modules' own public path (see book/_js/widgets-config.js)
             **{f"package/dist/*.{ext}": "npm/@jupyter-widgets" for ext in FONTS},
         },
-        exclude=("*.map", "embed.js", "embed.js.LICENSE.txt", "libembed-amd.js"),
+        # woff2 and woff are the fonts every browser reads: not the svg, ttf and eot copies
+        exclude=(
+            "*.map",
+            "embed.js",
+            "embed.js.LICENSE.txt",
+            "libembed-amd.js",
+            "*.svg",
+            "*.ttf",
+            "*.eot",
+        ),  # fmt: skip
     ),
 )
 

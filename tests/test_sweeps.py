@@ -296,11 +296,13 @@ def test_the_search_stops_at_its_time_budget():
 
 @pytest.mark.slow
 def test_the_papers_nonlinear_optimum_is_unchanged():
+    # a regression guard on the search (its value at the time the peaks were refined
+    # between grid frequencies by response_extreme); chapter 08 shows the same optimum
     result = nonlinear_optimum(PAPER, band=(1.04, 1.62))
-    assert result.status == "ok" and result.evaluations == 111
-    assert result.rbar == pytest.approx(4.3071695506, rel=1e-9)
-    assert result.n_eta == pytest.approx(0.2166744543, rel=1e-9)
-    assert result.peak == pytest.approx(1.1118449284, rel=1e-9)
+    assert result.status == "ok" and result.evaluations == 149
+    assert result.rbar == pytest.approx(4.300301456780693, rel=1e-9)
+    assert result.n_eta == pytest.approx(0.2114472825461186, rel=1e-9)
+    assert result.peak == pytest.approx(1.1113901935892634, rel=1e-9)
 
 
 def test_the_search_stops_at_its_budget_of_work():

@@ -126,7 +126,7 @@ def family_styles(count, cmap="viridis", span=(0.0, 0.85), markevery=0.1, ms=5):
     Returns
     -------
     list of dict
-        Keyword arguments for :meth:`matplotlib.axes.Axes.plot`, one dict per member.
+        Keyword arguments for ``matplotlib.axes.Axes.plot``, one dict per member.
     """
     shades = plt.get_cmap(cmap)(np.linspace(*span, count)) if count else []
     looks = []
@@ -158,7 +158,7 @@ def label_curve(ax, x, y, text, at="max", offset=(0, 4), **kwargs):
     offset : tuple of float
         Shift of the text from that point, points.
     **kwargs
-        Passed to :meth:`matplotlib.axes.Axes.annotate` (fontsize, ha, va, color, ...).
+        Passed to ``matplotlib.axes.Axes.annotate`` (fontsize, ha, va, color, ...).
 
     Returns
     -------
