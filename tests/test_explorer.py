@@ -325,3 +325,12 @@ def test_a_structure_with_its_own_y_motion_keeps_it_in_the_explorer():
     own = dataclasses.replace(bva_lib.PAPER, omega0_y=1.25, n_y=0.02)
     explorer = Explorer(own, auto_nonlinear=False)
     assert explorer.carrier.value == "own" and explorer.params == own
+
+
+def test_a_slider_move_shows_the_orbits_and_the_button_settles_the_doubtful_ones():
+    strong = bva_lib.system_from({"f0_g": 0.05})
+    explorer = Explorer(strong)  # starts like a slider move: the orbits only
+    assert "press “Compute nonlinear”" in explorer.status.value
+    explorer.compute_button.click()  # settles the doubtful frequencies from rest
+    assert "press “Compute nonlinear”" not in explorer.status.value
+    assert "nonlinear_peak" in explorer.results

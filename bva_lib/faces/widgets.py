@@ -16,10 +16,11 @@ views:
 
 The sliders' ranges and the views' frequency windows follow the start system (its own
 values, its classical tuning, its fixed points and peaks), so that any structure gets
-usable sliders and framed views. The two nonlinear views take from a tenth of a second
-to a few seconds: the doubtful frequencies are settled by integrating from rest only
-while that fits a budget (otherwise the periodic orbits are shown and the status line
-says so); while they compute, the ``status`` line of :class:`Explorer` says so, and it
+usable sliders and framed views. On a slider move the two nonlinear views show the
+periodic orbits by harmonic balance (a fraction of a second); the doubtful frequencies
+(coexisting orbits, orbits near the model's limits) are settled by integrating from rest
+only on **Compute nonlinear**, while that fits a budget (otherwise the status line says
+so); while they compute, the ``status`` line of :class:`Explorer` says so, and it
 tells the ball leaving the model's domain apart from a solver that failed. The figures
 are PNG images in ``ipywidgets.Image`` widgets, so a notebook saved with its widget state
 shows them without a kernel (the static book), and the same code runs in JupyterLab and
@@ -353,7 +354,7 @@ class Explorer:
         )
         self.reset_button.on_click(self.reset)
         self.tune_button.on_click(self.tune)
-        self.compute_button.on_click(lambda _: self.update_nonlinear())
+        self.compute_button.on_click(lambda _: self.update_nonlinear(settle=True))
         self.auto_nonlinear.observe(self._auto_changed, names="value")
         self.status = widgets.HTML()
         self.summary = widgets.HTML()
@@ -502,8 +503,14 @@ class Explorer:
         self.timings["linear"] = time.perf_counter() - started
         self._show_summary()
 
-    def update_nonlinear(self):
-        """Nonlinear steady-state amplitude and mu(omega) over the band (seconds at most)."""
+    def update_nonlinear(self, settle=False):
+        """Nonlinear steady-state amplitude and mu(omega) over the band.
+
+        On a slider move (``settle`` False) only the periodic orbits are computed (harmonic
+        balance), the larger stable one where several coexist, so the views answer at
+        once; the doubtful frequencies are named. **Compute nonlinear** (``settle`` True)
+        also settles them by integrating from rest, within ``NONLINEAR_BUDGET`` periods.
+        """
         self._say("⏳ computing the nonlinear response…")
         self.compute_button.disabled = True
         started = time.perf_counter()
@@ -517,7 +524,7 @@ class Explorer:
             response = frequency_response(params, omega, check_from_rest=False)
             doubtful = doubtful_frequencies(response)
             periods = np.minimum(settling_periods(params, omega[doubtful]), NONLINEAR_MAX_PERIODS)
-            settled = not doubtful.any() or periods.sum() <= NONLINEAR_BUDGET
+            settled = not doubtful.any() or (settle and periods.sum() <= NONLINEAR_BUDGET)
             if doubtful.any() and settled:
                 response = frequency_response(params, omega, max_periods=NONLINEAR_MAX_PERIODS)
         except (ValueError, ArithmeticError, RuntimeError) as error:
@@ -535,9 +542,11 @@ class Explorer:
             off_plane = valid & (response.out_of_plane_multiplier >= 1.0)
         notes = response_notes(response)
         if not settled:
+            why = ("too slow to integrate here" if settle else
+                   "press “Compute nonlinear” to integrate them")  # fmt: skip
             notes.append(
-                f"{doubtful.sum()} doubtful frequencies were not settled from rest (too slow "
-                "to integrate here): the periodic orbits are shown"
+                f"{doubtful.sum()} doubtful frequencies were not settled from rest ({why}): "
+                "the periodic orbits are shown, the larger stable one where several coexist"
             )
         self.results.update(
             # refined between the frequencies, as in every chapter (bva_lib.response_extreme)
