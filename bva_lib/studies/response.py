@@ -461,30 +461,37 @@ class FrequencyResponse:
 NORMAL_MARGIN, ETA_MARGIN = 0.5, 1.0
 
 
-def _hermite_guess(branch, j, omega):
-    """Cubic Hermite interpolation of z(omega) on the segment j, j+1 of the branch."""
-    u0 = np.append(branch.z[j], branch.omega[j])
-    u1 = np.append(branch.z[j + 1], branch.omega[j + 1])
-    chord = np.linalg.norm(u1 - u0)
-    t0, t1 = branch.tangents[j] * chord, branch.tangents[j + 1] * chord
+def _hermite_guesses(branch, segments, omega):
+    """Cubic Hermite interpolation of z(omega) on the segments ``segments`` (j to j+1) of
+    the branch, at the frequencies ``omega`` (one per segment), all at once.
+
+    On each segment the curve parameter s in [0, 1] where the interpolated omega(s)
+    equals the frequency is found by bisection (omega(s) is monotonic on a segment that
+    crosses it between two continuation points); z(s) is then interpolated.
+
+    Returns
+    -------
+    ndarray, shape (len(segments), 2 (2H+1))
+    """
+    segments, omega = np.asarray(segments, dtype=int), np.asarray(omega, dtype=float)
+    u0 = np.column_stack([branch.z[segments], branch.omega[segments]])
+    u1 = np.column_stack([branch.z[segments + 1], branch.omega[segments + 1]])
+    chord = np.linalg.norm(u1 - u0, axis=1)[:, None]
+    t0, t1 = branch.tangents[segments] * chord, branch.tangents[segments + 1] * chord
 
     def weights(s):
-        return (2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2)
+        return 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
 
-    def omega_at(s):
-        h00, h10, h01, h11 = weights(s)
-        return h00 * u0[-1] + h10 * t0[-1] + h01 * u1[-1] + h11 * t1[-1]
-
-    lo, hi = 0.0, 1.0  # bisection on the scalar omega(s) for the curve parameter s
-    rising = u1[-1] > u0[-1]
+    lo, hi = np.zeros(len(segments)), np.ones(len(segments))
+    rising = u1[:, -1] > u0[:, -1]
     for _ in range(40):
         mid = (lo + hi) / 2
-        if (omega_at(mid) > omega) == rising:
-            hi = mid
-        else:
-            lo = mid
-    h00, h10, h01, h11 = weights((lo + hi) / 2)
-    return (h00 * u0 + h10 * t0 + h01 * u1 + h11 * t1)[:-1]
+        h00, h10, h01, h11 = weights(mid)
+        at = h00 * u0[:, -1] + h10 * t0[:, -1] + h01 * u1[:, -1] + h11 * t1[:, -1]
+        upper = (at > omega) == rising
+        hi, lo = np.where(upper, mid, hi), np.where(upper, lo, mid)
+    h00, h10, h01, h11 = (w[:, None] for w in weights((lo + hi) / 2))
+    return (h00 * u0 + h10 * t0 + h01 * u1 + h11 * t1)[:, :-1]
 
 
 def _orbits_on(hb, curve, omega, max_iter=30):
@@ -502,8 +509,11 @@ def _orbits_on(hb, curve, omega, max_iter=30):
         Per frequency, the messages of the Newton solves that failed.
     """
     w = curve.omega
-    starts = [(i, _hermite_guess(curve, j, omega_i)) for i, omega_i in enumerate(omega)
-              for j in np.flatnonzero((w[:-1] - omega_i) * (w[1:] - omega_i) <= 0)]  # fmt: skip
+    crossings = [(i, j) for i, omega_i in enumerate(omega)
+                 for j in np.flatnonzero((w[:-1] - omega_i) * (w[1:] - omega_i) <= 0)]  # fmt: skip
+    guesses = (_hermite_guesses(curve, [j for _, j in crossings], omega[[i for i, _ in crossings]])
+               if crossings else [])  # fmt: skip
+    starts = [(i, z) for (i, _), z in zip(crossings, guesses, strict=True)]
     failures = [[] for _ in omega]
     found = [[] for _ in omega]
     if starts:
