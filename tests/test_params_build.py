@@ -70,9 +70,14 @@ def test_a_second_complete_site_with_its_own_numbers(site, built_site):
     # the carrier without absorber: f0 / (2 n_x sqrt(omega0^2 - n_x^2))
     assert "3.774082" in default and "3.774082" not in tower
     assert "5.771163" in tower  # 0.012 g / (2 * 0.012 * sqrt(0.85^2 - 0.012^2)) for the tower
-    # notebooks that do not depend on the system are the same
-    model = (site / "executed" / "01_model.html").read_text()
-    assert "0.7786" in model
+
+    # notebooks that do not depend on the system are the same: the model's derivation
+    def article(folder):
+        html = (folder / "executed" / "01_model.html").read_text()
+        text = re.search(r"<article.*?</article>", html, flags=re.S).group(0)
+        return re.sub(r"<[^>]+>", "", text)  # the words and numbers, not the image names
+
+    assert "0.78" in article(site) and article(site) == article(built_site)
 
 
 def test_the_default_book_is_untouched_by_a_parameter_build(site):
@@ -104,7 +109,7 @@ def test_the_notebooks_derive_the_forcing_frequency_from_the_system(site):
     omega2 = bva_lib.fixed_point_frequencies(load_params(SITE))[1]
     for name in ("04_friction_time", "06_contact_reaction", "11_sliding"):
         page = (site / "executed" / f"{name}.html").read_text()
-        assert f"omega = {omega2:.7f} rad/s" in page, name
+        assert f"ω = {omega2:.7f} rad/s" in page, name  # the status line of the run
 
 
 def test_the_results_page_gives_the_system_s_own_numbers(site):

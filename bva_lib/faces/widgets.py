@@ -196,9 +196,14 @@ def _message_png(text):
 
 
 def _figure(nrows=1, height=3.6):
+    # fixed margins (inches) instead of a layout engine, which redraws the figure to fit
+    # it: a third of the time of a slider move
     with mpl.rc_context(BOOK_STYLE):
-        figure = Figure(figsize=(7.0, height), dpi=96, layout="constrained")
+        figure = Figure(figsize=(7.0, height), dpi=96)
         axes = figure.subplots(nrows, 1, sharex=True, squeeze=False)[:, 0]
+    space = 0.75 * nrows / (height - 0.9)  # between panels, in units of a panel's height
+    figure.subplots_adjust(left=0.75 / 7.0, right=1 - 0.15 / 7.0, bottom=0.55 / height,
+                           top=1 - 0.35 / height, hspace=space)  # fmt: skip
     return figure, axes
 
 

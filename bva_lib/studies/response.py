@@ -751,8 +751,8 @@ def response_extreme(params, response, quantity="x_amplitude", *, harmonics=10, 
     def negated(w):
         orbits, _ = _orbits_on(hb, response.branch, np.array([w]))
         near = [o for o in orbits[0] if o.valid]
-        if not near:
-            return math.inf  # no orbit in the domain here: not the extreme
+        if not near:  # no orbit in the domain here: worse than the grid's extreme (finite,
+            return -sign * grid_value + abs(grid_value) + 1.0  # which Brent's search needs)
         nearest = min(near, key=lambda o: abs(getattr(o, quantity) - grid_value))
         return -sign * getattr(nearest, quantity)
 
@@ -760,7 +760,7 @@ def response_extreme(params, response, quantity="x_amplitude", *, harmonics=10, 
     found = minimize_scalar(negated, bounds=(low, high), method="bounded",
                             options={"xatol": xatol})  # fmt: skip
     value = -sign * float(found.fun)
-    if not np.isfinite(found.fun) or sign * value < sign * grid_value:
+    if sign * value < sign * grid_value:
         return on_grid
     return ResponseExtreme(value, float(found.x), True,
                            f"{value:.6g} at {found.x:.6g} rad/s, refined")  # fmt: skip
