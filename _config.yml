@@ -76,8 +76,10 @@ sphinx:
     # generated module pages), which sphinx-external-toc warns about in any page.
     suppress_warnings: ["mystnb.unknown_mime_type", "etoc.toctree"]
     # Offline: MathJax, RequireJS and the widget manager are served from the site
-    # itself, vendored from npm by scripts/vendor_assets.py into book/_assets.
-    html_static_path: ["_assets", "_js"]
+    # itself, vendored from npm by scripts/vendor_assets.py into book/_assets. The book's
+    # own style sheet is book/_css/book.css (wide tables and equations scroll in their box).
+    html_static_path: ["_assets", "_js", "_css"]
+    html_css_files: ["book.css"]
     mathjax_path: "vendor/mathjax/tex-mml-chtml.js"
     nb_ipywidgets_js:
       "vendor/requirejs/require.js": {}

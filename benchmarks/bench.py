@@ -126,10 +126,11 @@ def explorer_moves():
 
 
 def notebooks_and_site(folder):
-    """Execute every notebook as ``make book`` does, build the site; times and size."""
+    """Execute every notebook as a clean ``make book`` does (an empty cache), build the site;
+    times and size."""
     executed = Path(folder) / "executed"
     started = time.perf_counter()
-    build_book.execute_notebooks(executed, quiet=True)
+    build_book.execute_notebooks(executed, quiet=True, cache=Path(folder) / "cache")
     wall = time.perf_counter() - started
     per_chapter = {}
     for path in sorted(executed.glob("*.ipynb")):
@@ -152,7 +153,8 @@ def notebooks_and_site(folder):
 def params_rebuild(folder):
     """Wall time of ``make book PARAMS=examples/tall_tower.yaml`` (execution and build), s."""
     started = time.perf_counter()
-    build_book.build_for_parameters(ROOT / "examples" / "tall_tower.yaml", target=folder)
+    build_book.build_for_parameters(ROOT / "examples" / "tall_tower.yaml", target=folder,
+                                    cache=Path(folder) / "cache")  # fmt: skip
     return time.perf_counter() - started
 
 

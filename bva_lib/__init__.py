@@ -19,9 +19,11 @@ from .studies.linear import (
 from .studies.optimal import TuningResult, tune
 from .studies.response import (
     FrequencyResponse,
+    PlaneBand,
     ResponseExtreme,
     continuation,
     frequency_response,
+    out_of_plane_band,
     response_extreme,
 )
 from .studies.sliding import (
@@ -92,6 +94,8 @@ __all__ = [
     "frequency_response",
     "ResponseExtreme",
     "response_extreme",
+    "PlaneBand",
+    "out_of_plane_band",
     "SpatialRun",
     "simulate_spatial",
     "SpatialSteadyState",

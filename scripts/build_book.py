@@ -49,6 +49,8 @@ BOOK = ROOT / "book"
 CONFIG = ROOT / "_config.yml"
 CELL_TIMEOUT = 600  # seconds per cell
 HEADLESS = "BVA_HEADLESS"  # bva_lib.faces.progress.HEADLESS: no progress bars
+CACHE_VARIABLE = "BVA_CACHE"  # bva_lib.cache.ENVIRONMENT: where the build keeps its results
+CACHE = ROOT / "_build" / "cache"  # shared by every build of this checkout
 
 
 @functools.cache
@@ -193,7 +195,7 @@ def _previous_seconds(out_dir, notebook):
 
 
 def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIMEOUT, quiet=False,
-                      jobs=None):  # fmt: skip
+                      jobs=None, cache=CACHE):  # fmt: skip
     """Execute notebooks with papermill into ``out_dir``, all or nothing.
 
     Parameters
@@ -214,6 +216,10 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
         (default: the machine's cores). The notebooks are independent, so what each
         computes does not depend on ``jobs``; those that took longest in the build
         that wrote ``out_dir`` start first. With 1, they run one by one in this process.
+    cache : path
+        Folder of the build's cache (:mod:`bva_lib.cache`), shared by the notebooks so
+        that no result is computed twice; its keys hold the library's code, so a result
+        of an older library is never read.
 
     Raises
     ------
@@ -230,8 +236,9 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
-    headless_before = os.environ.get(HEADLESS)
+    before = {name: os.environ.get(name) for name in (HEADLESS, CACHE_VARIABLE)}
     os.environ[HEADLESS] = "1"  # the kernels inherit it: no progress bar in a built page
+    os.environ[CACHE_VARIABLE] = str(cache)
     try:
         if jobs == 1 or len(notebooks) == 1:
             for notebook in notebooks:
@@ -247,10 +254,11 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
         staging.rename(out_dir)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
-        if headless_before is None:
-            os.environ.pop(HEADLESS, None)
-        else:
-            os.environ[HEADLESS] = headless_before
+        for name, value in before.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
     return sorted(out_dir.glob("*.ipynb"))
 
 
@@ -447,7 +455,7 @@ def system_results_page(executed, path):
         rows.append(
             f"| {label} | {number} | {{doc}}`ch. {int(chapter[:2])} <executed/{chapter}>` |"
         )
-    setting = "{glue:text}`executed/02_linear_afc.ipynb::absorber_setting:s`"
+    setting = "{glue:md}`executed/02_linear_afc.ipynb::absorber_setting_md:myst`"
     return "\n".join([
         "# This system's results",
         "",
@@ -496,7 +504,7 @@ def _mark_intro(source, path):
     note = (
         "\n\n```{note}\nThis site was built for the structure in "
         f"`{Path(path).name}` (`make book PARAMS=...`), not for the paper's system. "
-        "{glue:text}`executed/02_linear_afc.ipynb::absorber_setting:s`\n```\n"
+        "{glue:md}`executed/02_linear_afc.ipynb::absorber_setting_md:myst`\n```\n"
     )
     paper_line = (
         "- {doc}`results`: every number the paper prints beside ours, in one table, with the\n"
@@ -512,14 +520,15 @@ def _mark_intro(source, path):
     intro.write_text(title + note + rest)
 
 
-def build_for_parameters(path, target=None, chapter_parameters=None, jobs=None):
+def build_for_parameters(path, target=None, chapter_parameters=None, jobs=None, cache=CACHE):
     """Execute every notebook for the system in the YAML file ``path`` and build its own site.
 
     The executed notebooks go to ``target/executed`` and the site to ``target/html``
     (default ``_build/params/<file stem>``). Returns the site's index page. The default
     book is not touched. ``chapter_parameters`` (by notebook stem) adds parameters of a
     chapter's own, such as a smaller budget for its searches (the tests use it; ``make
-    book PARAMS=...`` passes the system only). ``jobs`` is that of :func:`execute_notebooks`.
+    book PARAMS=...`` passes the system only). ``jobs`` and ``cache`` are those of
+    :func:`execute_notebooks`.
     """
     from bva_lib.studies.structure import load_structure
 
@@ -539,6 +548,7 @@ def build_for_parameters(path, target=None, chapter_parameters=None, jobs=None):
                 | (chapter_parameters or {}).get(notebook.stem, {})
             ),
             jobs=jobs,
+            cache=cache,
         )
         shutil.copytree(executed, source / "executed")
         (source / "results.md").write_text(system_results_page(source / "executed", path))

@@ -33,6 +33,9 @@ def test_starts_at_the_papers_system(explorer):
     fine = bva_lib.frequency_response(bva_lib.PAPER, np.linspace(1.25, 1.4, 301))
     assert explorer.results["nonlinear_peak"] == pytest.approx(np.max(fine.x_amplitude), rel=1e-5)
     assert explorer.results["mu_max"] == pytest.approx(np.max(fine.mu_max), rel=1e-5)
+    # and the one band where the ball leaves its plane (edges refined, as in chapter 12)
+    assert explorer.results["off_plane"] == bva_lib.out_of_plane_band(bva_lib.PAPER, fine).text
+    assert explorer.results["off_plane"] == "1.302–1.341"  # the paper's system, fixed in y
     assert explorer.linear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
     assert explorer.nonlinear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
 

@@ -178,8 +178,13 @@ def test_injected_parameters_run_and_are_collapsed(build_book, tmp_path):
     injected = [c for c in cells if "injected-parameters" in c["metadata"].get("tags", [])]
     assert len(injected) == 1 and "hide-cell" in injected[0]["metadata"]["tags"]
     assert 'system = {"nu": 0.1}' in "".join(injected[0]["source"])
-    outputs = [o for c in cells for o in c.get("outputs", []) if "text/plain" in o.get("data", {})]
-    assert any("nu=0.1," in "".join(o["data"]["text/plain"]) for o in outputs)  # Params(...)
+    import bva_lib
+    from bva_lib.studies.optimal import peak_amplitude
+
+    # the chapter computed for the injected system: its AFC maximum is that system's
+    peak = build_book.glued_values(path)["peak_tuned"]
+    assert peak == pytest.approx(peak_amplitude(bva_lib.system_from({"nu": 0.1})), rel=1e-9)
+    assert peak != pytest.approx(peak_amplitude(bva_lib.PAPER), rel=1e-3)
     assert source.read_text() == before
 
 
@@ -361,13 +366,17 @@ def test_the_results_page_and_chapter_07_say_where_the_ball_leaves_its_plane(
     with np.errstate(invalid="ignore"):
         leaves = np.flatnonzero(direct.valid & (direct.out_of_plane_multiplier >= 1.0))
     assert leaves.size and np.all(np.diff(leaves) == 1)  # one band, at the paper's force
-    band = f"{omega[leaves[0]]:.4g}–{omega[leaves[-1]]:.4g} rad/s"
+    ((low, high),) = bva_lib.out_of_plane_band(bva_lib.PAPER, direct).intervals
+    # refined between the grid's frequencies, on both sides of the grid's band
+    assert omega[leaves[0] - 1] < low < omega[leaves[0]]
+    assert omega[leaves[-1]] < high < omega[leaves[-1] + 1]
+    band = f"{low:.4g}–{high:.4g} rad/s"
     validity = build_book.glued_values(executed_notebooks["12_spatial_motion"])["validity_text"]
     assert f"carrier fixed in y at {band}" in validity
     page = re.sub(r"<[^>]+>", "", (built_site / "results.html").read_text()).replace("\u2019", "'")
     assert "Where the planar results hold" in page and band in page
     plane = build_book.glued_values(executed_notebooks["07_nonlinear_afc"])["plane_text"]
-    assert "unstable out of its plane" in plane
+    assert "unstable out of its plane" in plane and band in plane  # one value in both chapters
     chapter = (built_site / "executed" / "07_nonlinear_afc.html").read_text()
     assert "12_spatial_motion.html" in chapter
 

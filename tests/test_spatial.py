@@ -280,7 +280,8 @@ def test_the_unstable_band_grows_with_the_force():
     band = planar_band(PAPER, omega, [0.02, 0.03, 0.04])
     assert band.intervals(0) == []  # weak force: the plane holds
     ((low, high),) = band.intervals(1)  # the paper's force: near the upper peak
-    assert low == pytest.approx(1.31) and high == pytest.approx(1.34)
+    assert 1.30 < low < 1.31 and 1.34 < high < 1.35  # refined between the grid's 1.31-1.34
+    assert band.bands[1].refined == [(True, True)]
     assert band.unstable[2].sum() > band.unstable[1].sum()
     direct = bva_lib.frequency_response(bva_lib.system_from({"f0_g": 0.03}), omega)
     np.testing.assert_allclose(band.multiplier[1], direct.out_of_plane_multiplier, rtol=1e-12)
@@ -397,3 +398,62 @@ def test_a_planar_search_with_no_planar_setting_says_so(monkeypatch):
     found = nonlinear_tuning.nonlinear_optimum(PAPER, planar=True)
     assert found.status == "not_planar" and not found.found and found.peak == math.inf
     assert "with the ball in its plane" in found.message and "leaves its plane" in found.message
+
+
+# ------------------------------------------------------------------- the band's edges
+
+
+FIXED = dataclasses.replace(PAPER, omega0_y=None, n_y=0.0)
+
+
+@pytest.fixture(scope="module")
+def band_on_grids():
+    """The paper's band of out-of-plane instability from two grids over 1.0-1.6 rad/s."""
+    bands = {}
+    for n in (31, 121):
+        response = bva_lib.frequency_response(
+            FIXED, np.linspace(1.0, 1.6, n), check_from_rest=False
+        )
+        bands[n] = bva_lib.out_of_plane_band(FIXED, response)
+    return bands
+
+
+def test_the_band_s_edges_do_not_depend_on_the_grid(band_on_grids):
+    coarse, fine = band_on_grids[31], band_on_grids[121]
+    assert coarse.refined == fine.refined == [(True, True)]
+    np.testing.assert_allclose(coarse.intervals, fine.intervals, rtol=0, atol=2e-6)
+    ((low, high),) = fine.intervals
+    assert fine.text == f"{low:.4g}–{high:.4g}" and fine.width == pytest.approx(high - low)
+
+
+@pytest.mark.parametrize("side", [0, 1])
+def test_the_band_s_edges_are_where_the_multiplier_crosses_one(band_on_grids, side):
+    """Second route: the multiplier a little inside and outside each edge, from new solves of
+    the response there, and from the monodromy of the full spatial model."""
+    edge = band_on_grids[121].intervals[0][side]
+    inward = 1.0 if side == 0 else -1.0
+    for offset, unstable in ((2e-3 * inward, True), (-2e-3 * inward, False)):
+        at = edge + offset
+        direct = bva_lib.frequency_response(FIXED, [at], check_from_rest=False)
+        assert (direct.out_of_plane_multiplier[0] > 1.0) == unstable
+        check = spatial_study.out_of_plane_growth(FIXED, at, periods=4)
+        assert (check.finite_difference > 1.0) == unstable
+
+
+def test_a_band_that_reaches_the_grid_s_end_keeps_the_grid_s_edge():
+    omega = np.linspace(1.31, 1.33, 5)  # inside the band: no crossing to refine
+    response = bva_lib.frequency_response(FIXED, omega, check_from_rest=False)
+    band = bva_lib.out_of_plane_band(FIXED, response)
+    assert band.intervals == [(1.31, 1.33)] and band.refined == [(False, False)]
+
+
+def test_no_band_where_the_plane_is_stable():
+    response = bva_lib.frequency_response(TOWER, np.linspace(1.0, 1.6, 31), check_from_rest=False)
+    band = bva_lib.out_of_plane_band(TOWER, response)
+    assert band.intervals == [] and band.text == "" and band.width == 0.0
+
+
+def test_a_bad_tolerance_of_the_band_is_refused_by_name(band_on_grids):
+    response = bva_lib.frequency_response(FIXED, [1.3], check_from_rest=False)
+    with pytest.raises(ValueError, match="xtol"):
+        bva_lib.out_of_plane_band(FIXED, response, xtol=0.0)

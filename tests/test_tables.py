@@ -99,7 +99,9 @@ def test_comparison_table_uses_the_helper():
     table = comparison_table(comparisons)
     assert isinstance(table, MarkdownTable)
     assert lines(table)[1] == "|---|---|---:|---:|---:|:---:|"
-    assert lines(table)[2].startswith("| fixed frequency omega1 | Sec. V, (5.1) | 1.1654 rad/s |")
+    assert lines(table)[2].startswith(
+        "| fixed frequency $\\omega_1$ | Sec. V, (5.1) | 1.1654 rad/s |"
+    )
     assert lines(table)[3].endswith("| **no** |")
     items = dict(glue_items(comparisons))
     assert items["paper_omega1"] == pytest.approx(1.1654005)
@@ -120,3 +122,13 @@ def test_status_line_is_markdown_text_with_full_sentences():
         "**The run from rest.** Integrated to 200 s. Converged after 40 periods."
     )
     assert str(status_line("Empty", "")) == "**Empty.** "
+
+
+def test_a_library_sentence_is_typeset_for_the_page():
+    from bva_lib.faces.tables import MarkdownText, typeset
+
+    message = bva_lib.structure_from({}).message
+    shown = typeset(message)
+    assert isinstance(shown, MarkdownText) and "n_η" in message
+    assert "$n_\\eta$" in shown.text and "n_η" not in shown.text
+    assert shown.text.replace("$n_\\eta$", "n_η") == message  # nothing else changed

@@ -17,7 +17,9 @@ def test_the_configuration_points_at_the_vendored_files(vendor_assets):
     scripts = list(config["nb_ipywidgets_js"])
     assert scripts == [vendor_assets.REQUIREJS, "widgets-config.js", vendor_assets.WIDGET_MANAGER]
     assert (ROOT / "book" / "_js" / "widgets-config.js").is_file()
-    assert config["html_static_path"] == ["_assets", "_js"]
+    assert config["html_static_path"] == ["_assets", "_js", "_css"]
+    assert config["html_css_files"] == ["book.css"]
+    assert (ROOT / "book" / "_css" / "book.css").is_file()
     for path in (vendor_assets.MATHJAX, vendor_assets.REQUIREJS, vendor_assets.WIDGET_MANAGER):
         assert not path.startswith(("http:", "https:", "//"))
 

@@ -118,7 +118,7 @@ def test_dragging_a_slider_updates_plots_and_numbers(explorer_url):
     omega = np.linspace(0.5, 2.5, 200_001)
     expected = float(np.max(bva_lib.linear_amplitude(moved, omega)))
     assert after["largest linear amplitude"] == pytest.approx(expected, rel=2e-3)
-    assert after["ball frequency √(g/1.4R̄)"] == pytest.approx(
+    assert after["ball frequency √(g/(1.4 R̄))"] == pytest.approx(
         np.sqrt(9.81 / (1.4 * rbar)), rel=1e-3
     )
     assert after["largest nonlinear amplitude"] != before["largest nonlinear amplitude"]

@@ -51,14 +51,22 @@ class PaperValue:
 PAPER_VALUES = {
     v.key: v
     for v in [
-        PaperValue("rbar_min_3rad", "rbar for omega_abs <= 3 rad/s", 0.78, 2, "m", "Sec. I"),
-        PaperValue("omega1", "fixed frequency omega1", 1.1654, 4, "rad/s", "Sec. V, (5.1)"),
-        PaperValue("omega2", "fixed frequency omega2", 1.3641, 4, "rad/s", "Sec. V, (5.1)"),
-        PaperValue("rbar_opt", "equal-height rbar at n_eta = 0.18", 4.559, 3, "m", "Fig. 2"),
-        PaperValue("n_eta_opt", "lower-amplitude equal-height n_eta", 0.18, 2, "1/s", "Fig. 3"),
+        PaperValue(
+            "rbar_min_3rad", "$\\bar R$ for $\\omega_{abs} \\le 3$ rad/s", 0.78, 2, "m", "Sec. I"
+        ),
+        PaperValue("omega1", "fixed frequency $\\omega_1$", 1.1654, 4, "rad/s", "Sec. V, (5.1)"),
+        PaperValue("omega2", "fixed frequency $\\omega_2$", 1.3641, 4, "rad/s", "Sec. V, (5.1)"),
+        PaperValue(
+            "rbar_opt", "equal-height $\\bar R$ at $n_\\eta$ = 0.18 1/s", 4.559, 3, "m", "Fig. 2"
+        ),
+        PaperValue(
+            "n_eta_opt", "lower-amplitude equal-height $n_\\eta$", 0.18, 2, "1/s", "Fig. 3"
+        ),
         PaperValue("peak_tuned", "AFC maximum with the tuned absorber", 1.03, 2, "m", "Fig. 4"),
         PaperValue("peak_bare", "AFC maximum without absorber", 3.774, 3, "m", "Fig. 5"),
-        PaperValue("mu_max_omega2", "largest mu for rolling at omega2", 0.296, 3, "", "Fig. 6"),
+        PaperValue(
+            "mu_max_omega2", "largest $\\mu$ for rolling at $\\omega_2$", 0.296, 3, "", "Fig. 6"
+        ),
         PaperValue("reduction", "reduction of the resonant amplitude", 3.5, 1, "", "Sec. VII"),
     ]
 }

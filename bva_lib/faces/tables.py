@@ -10,7 +10,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["MarkdownTable", "markdown_table", "MarkdownText", "status_line"]
+__all__ = ["MarkdownTable", "markdown_table", "MarkdownText", "SYMBOLS", "typeset", "status_line"]
 
 _SEPARATORS = {
     None: "---",
@@ -177,6 +177,30 @@ class MarkdownText:
 
     def __repr__(self):
         return f"MarkdownText({self.text!r})"
+
+
+SYMBOLS = {"n_η": "$n_\\eta$", "n_x": "$n_x$", "ω_abs": "$\\omega_{abs}$"}
+"""Plain-text names of symbols in the library's sentences, and their typeset forms."""
+
+
+def typeset(text):
+    """A sentence of the library (``Structure.message``, ...) as Markdown, its symbols typeset.
+
+    The library's sentences are plain text, for the terminal; a page pastes this form
+    (myst-nb's ``{glue:md}`` role, format ``myst``), in which n_η reads $n_\\eta$.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    MarkdownText
+    """
+    text = str(text)
+    for plain, math in SYMBOLS.items():
+        text = text.replace(plain, math)
+    return MarkdownText(text)
 
 
 def status_line(label, *sentences):

@@ -54,7 +54,7 @@ from ..studies.nonlinear_tuning import (
     settling_periods,
 )
 from ..studies.optimal import METHOD_NAMES, METHODS, peak_amplitude, tune
-from ..studies.response import frequency_response, response_extreme
+from ..studies.response import frequency_response, out_of_plane_band, response_extreme
 from ..studies.tuning import fixed_point_frequencies
 from ..system import validation
 from ..system.params import PAPER, G, Params, units
@@ -171,14 +171,6 @@ def readout_format(name, start):
     if start > 0:
         decimals = max(decimals, slider.digits - 1 - math.floor(math.log10(start)))
     return f".{decimals}f"
-
-
-def _spans(omega, mask):
-    """The runs of ``mask`` over ``omega`` as text, "1.31–1.34, 1.4" (empty if none)."""
-    mask = np.asarray(mask, dtype=bool)
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
-    runs = [(omega[a], omega[b - 1]) for a, b in edges.reshape(-1, 2)]
-    return ", ".join(f"{a:.4g}" if a == b else f"{a:.4g}–{b:.4g}" for a, b in runs)
 
 
 def _png(figure):
@@ -543,8 +535,7 @@ class Explorer:
         valid = response.valid
         x_amp = np.where(valid, response.x_amplitude, np.nan)
         mu = np.where(valid, response.mu_max, np.nan)
-        with np.errstate(invalid="ignore"):
-            off_plane = valid & (response.out_of_plane_multiplier >= 1.0)
+        plane = out_of_plane_band(params, response)  # edges refined, as in every chapter
         notes = response_notes(response)
         if not settled:
             why = ("too slow to integrate here" if settle else
@@ -559,7 +550,7 @@ class Explorer:
             mu_max=response_extreme(params, response, "mu_max").value,
             nonlinear_valid=bool(valid.all()),
             nonlinear_notes=notes,
-            off_plane=_spans(omega, off_plane),
+            off_plane=plane.text,
         )
         figure, (ax_x, ax_mu) = _figure(2, 5.2)
         dense = _linear_grid(params, (omega[0], omega[-1]), self.n_linear)
@@ -581,10 +572,10 @@ class Explorer:
         ax_mu.plot(
             omega, mu, "o-", markersize=3, color=COLORS["omega2"], label="needed for pure rolling"
         )
-        if off_plane.any():
-            for ax, values in ((ax_x, x_amp), (ax_mu, mu)):
-                ax.plot(omega, np.where(off_plane, values, np.nan), color=COLORS["bare"], lw=5,
-                        alpha=0.45, label="ball unstable out of its plane")  # fmt: skip
+        for k, (low, high) in enumerate(plane.intervals):
+            for ax in (ax_x, ax_mu):
+                ax.axvspan(low, high, color=COLORS["bare"], alpha=0.15, lw=0,
+                           label=None if k else "ball unstable out of its plane")  # fmt: skip
         missing = (
             (response.left_domain, "x", COLORS["bare"], "leaves the model's domain"),
             (response.solver_failed, "+", "grey", "no periodic solution found"),
@@ -600,7 +591,7 @@ class Explorer:
         ax_mu.set_xlabel("forcing frequency ω (rad/s)")
         for ax in (ax_x, ax_mu):
             ax.set_ylim(bottom=0)
-            ax.legend(loc="upper right", fontsize=9)
+            ax.legend(loc="best", fontsize=9)  # off the curves, wherever the peak lies
         self.nonlinear_image.value = _png(figure)
         self.timings["nonlinear"] = time.perf_counter() - started
         if not notes:
@@ -625,7 +616,7 @@ class Explorer:
             ("largest linear amplitude", peak),
             ("without absorber", _number(r["bare_peak"], "m")),
             ("reduction (linear)", _number(r["reduction"], "", 3)),
-            ("ball frequency √(g/1.4R̄)", _number(r["omega_abs"], "rad/s")),
+            ("ball frequency √(g/(1.4 R̄))", _number(r["omega_abs"], "rad/s")),
         ]
         if "nonlinear_peak" in r:
             names = ("largest nonlinear amplitude", "largest μ needed")

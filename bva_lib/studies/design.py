@@ -63,7 +63,9 @@ class AbsorberDesign:
     damper_coefficient: float = quantity("N s/m", "damper coefficient C_eta = 2 n_eta m")
     carrier_amplitude: float = quantity("m", "largest carrier amplitude over the band")
     ball_angle: float = quantity("rad", "largest ball swing eta over the band")
-    ball_excursion: float = quantity("m", "largest ball travel in the cavity rbar sin(eta)")
+    ball_excursion: float = quantity(
+        "m", "largest horizontal excursion of the ball centre, rbar sin(eta)"
+    )
     friction_needed: float = quantity("", "largest friction coefficient pure rolling needs")
     normal_min: float = quantity("m g", "smallest normal reaction over the band")
     in_contact: bool = quantity("", "the ball stays in contact below the equator")

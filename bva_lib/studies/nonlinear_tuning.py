@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize
 
+from ..cache import cached
 from ..system import validation
 from ..system.model import linearisation
 from ..system.params import units
@@ -40,6 +41,7 @@ __all__ = [
     "NonlinearTuning",
     "nonlinear_peak",
     "nonlinear_optimum",
+    "search_arguments",
     "resonant_band",
     "peak_widths",
     "frequency_grid",
@@ -571,6 +573,38 @@ RESCUE_RBAR = (1.0, 0.9, 0.8, 1.1)
 RESCUE_N_ETA = (1.0, 2.0, 4.0)
 
 
+def search_arguments(params, band_spreads=(0.55, 1.25)):
+    """The band, grid and fallback setting of the book's nonlinear search, from the system.
+
+    The chapter on nonlinear tuning and the chapter on spatial motion search with these,
+    so that both find the same optimum for the same system.
+
+    Parameters
+    ----------
+    params : Params
+        The system at its design force.
+    band_spreads : (float, float)
+        Multiples of the spread between the fixed points by which the band reaches below
+        and above the system's fixed points and main linear peaks
+        (:func:`resonant_band`, leaving out resonances below half the largest peak).
+
+    Returns
+    -------
+    dict
+        Keyword arguments of :func:`nonlinear_optimum`: ``band`` (rad/s), ``n_omega``
+        (61 frequencies, more where the start's peaks are narrow; each peak is refined
+        between them by :func:`bva_lib.response_extreme`) and ``alternatives`` (the
+        linear minimax optimum, where the search may begin if the start leaves the
+        model's domain).
+    """
+    from .optimal import tune
+
+    band = resonant_band(params, *band_spreads, least_peak=0.5)
+    n_omega = len(frequency_grid(params, band, 61, per_width=3))
+    optimum = tune(params, "minimax")
+    return {"band": band, "n_omega": n_omega, "alternatives": [(optimum.rbar, optimum.n_eta)]}
+
+
 def nonlinear_optimum(params, band=None, start=None, n_omega=61, xatol=1e-4, *,
                       max_evaluations=400, max_solves=None, max_seconds=None,
                       alternatives=(), planar=False):  # fmt: skip
@@ -614,12 +648,25 @@ def nonlinear_optimum(params, band=None, start=None, n_omega=61, xatol=1e-4, *,
         is unstable out of its plane counts as infinitely bad, like one that leaves the
         model's domain (:func:`nonlinear_peak` with ``planar=True``).
 
+    The result is kept in the build's cache (:mod:`bva_lib.cache`) unless a budget of
+    processor seconds makes it depend on the machine.
+
     Returns
     -------
     NonlinearTuning
         ``status`` and ``message`` say whether the search converged, stopped at its
         budget, or found no setting inside the model's domain.
     """
+    search = _nonlinear_optimum if max_seconds is not None else _cached_optimum
+    return search(params, band, start, n_omega, xatol, max_evaluations=max_evaluations,
+                  max_solves=max_solves, max_seconds=max_seconds, alternatives=alternatives,
+                  planar=planar)  # fmt: skip
+
+
+def _nonlinear_optimum(params, band=None, start=None, n_omega=61, xatol=1e-4, *,
+                       max_evaluations=400, max_solves=None, max_seconds=None,
+                       alternatives=(), planar=False):  # fmt: skip
+    """:func:`nonlinear_optimum`, not cached."""
     began, began_cpu = time.perf_counter(), time.process_time()
     rbar0, n_eta0 = start if start is not None else (params.rbar, params.n_eta)
     unit = units()
@@ -742,3 +789,6 @@ def nonlinear_optimum(params, band=None, start=None, n_omega=61, xatol=1e-4, *,
         "converging: the best setting found is returned"
     )
     return result(search.x, "budget", message)
+
+
+_cached_optimum = cached(_nonlinear_optimum)

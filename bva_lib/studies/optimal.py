@@ -50,7 +50,7 @@ METHODS = ("graphical", "minimax", "h2", "den_hartog", "nishihara_asami", "ioi_i
 METHOD_NAMES = {
     "graphical": "graphical (the paper's)",
     "minimax": "minimax",
-    "h2": "H2",
+    "h2": "H₂",
     "den_hartog": "Den Hartog",
     "nishihara_asami": "Nishihara–Asami",
     "ioi_ikeda": "Ioi–Ikeda",

@@ -36,6 +36,8 @@ __all__ = [
     "frequency_response",
     "ResponseExtreme",
     "response_extreme",
+    "PlaneBand",
+    "out_of_plane_band",
     "OK",
     "EQUATOR",
     "DETACHED",
@@ -579,7 +581,10 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
     **steady_options
         Passed to :func:`bva_lib.steady_state` for those checks (default
         ``max_periods=800``; a motion that has not settled by then, such as a
-        quasi-periodic one, is reported with ``stable=False``).
+        quasi-periodic one, is reported with ``stable=False``; and the integrator's
+        ``rtol=1e-8``, ``atol=1e-10``: a check only tells which orbit the motion from rest
+        reaches, matched to 1e-4 in amplitude, or where it leaves the model's domain, so
+        it needs less accuracy than the brute-force route, and takes 1.7 times less time).
 
     Returns
     -------
@@ -589,7 +594,7 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
     """
     from .steady import steady_state
 
-    steady_options = {"max_periods": 800} | steady_options
+    steady_options = {"max_periods": 800, "rtol": 1e-8, "atol": 1e-10} | steady_options
     omega = validation.frequencies("omega", omega)
     max_iter = validation.count("max_iter", max_iter, 1)
     hb = BallHarmonicBalance(params, harmonics=harmonics, out_of_plane=planar_stability)
@@ -764,3 +769,136 @@ def response_extreme(params, response, quantity="x_amplitude", *, harmonics=10, 
         return on_grid
     return ResponseExtreme(value, float(found.x), True,
                            f"{value:.6g} at {found.x:.6g} rad/s, refined")  # fmt: skip
+
+
+@dataclass(frozen=True)
+class PlaneBand:
+    """Where the planar response is unstable out of its plane, its edges refined.
+
+    Attributes
+    ----------
+    intervals : list of (float, float)
+        The unstable frequency intervals (low, high), rad/s, in ascending order.
+    refined : list of (bool, bool)
+        Per interval, whether each edge was refined between the response's frequencies
+        (where the out-of-plane multiplier crosses 1); an edge that is not refined is
+        the response's own frequency (at the grid's end, next to a frequency without a
+        stable orbit of the curve, or where the multiplier does not cross 1 along it).
+    message : str
+        One sentence on the result.
+    """
+
+    intervals: list
+    refined: list
+    message: str
+
+    @property
+    def text(self):
+        """The intervals as text, "1.307–1.338, 1.4" (empty when there are none), rad/s."""
+        return ", ".join(f"{low:.4g}" if f"{low:.4g}" == f"{high:.4g}" else
+                         f"{low:.4g}–{high:.4g}" for low, high in self.intervals)  # fmt: skip
+
+    @property
+    def width(self):
+        """The total width of the intervals, rad/s."""
+        return float(sum(high - low for low, high in self.intervals))
+
+
+class _NoCrossing(Exception):
+    """The out-of-plane multiplier cannot be followed between two frequencies."""
+
+
+def _plane_crossing(hb, response, j, xtol):
+    """The frequency between ``omega[j]`` and ``omega[j + 1]`` where the out-of-plane
+    multiplier of the selected orbits crosses 1, following the curve between them."""
+    from scipy.optimize import brentq
+
+    a, b = float(response.omega[j]), float(response.omega[j + 1])
+    xa, xb = response.x_amplitude[j], response.x_amplitude[j + 1]
+    known = {
+        a: response.out_of_plane_multiplier[j] - 1,
+        b: response.out_of_plane_multiplier[j + 1] - 1,
+    }
+    if known[a] * known[b] > 0:
+        raise _NoCrossing
+
+    def excess(w):
+        if w in known:  # the response's own orbits at the two frequencies
+            return known[w]
+        orbits, _ = _orbits_on(hb, response.branch, np.array([w]))
+        target = xa + (xb - xa) * (w - a) / (b - a)  # the selected orbits' amplitude, in between
+        near = [o for o in orbits[0] if o.valid]
+        if not near:
+            raise _NoCrossing
+        return min(near, key=lambda o: abs(o.x_amplitude - target)).out_of_plane_multiplier - 1
+
+    return brentq(excess, a, b, xtol=xtol)
+
+
+def out_of_plane_band(params, response, *, harmonics=10, xtol=1e-6):
+    """The frequencies where the planar response is unstable out of its plane, refined.
+
+    Every chapter (and the explorer) that states where the ball leaves its plane takes
+    it from here, so that the band does not depend on the grid. The frequencies where
+    the selected planar orbit is unstable out of its plane (out-of-plane multiplier
+    >= 1) form runs on the grid; each edge of a run between two stable orbits of the
+    continuation curve is refined to where the multiplier crosses 1 (Brent's method
+    on the multiplier minus 1, following the curve's stable orbit nearest in amplitude
+    to the selected ones). Frequencies without a multiplier (no orbit, or a state
+    reached by integration off the curve) count as not unstable, as in
+    ``FrequencyResponse.planar_stable``.
+
+    Parameters
+    ----------
+    params : Params
+        The system the response was computed for.
+    response : FrequencyResponse
+        From :func:`frequency_response` with the same ``harmonics`` and the out-of-plane
+        multipliers computed (``planar_stability=True``, the default).
+    harmonics : int
+        Harmonics of the harmonic balance the response was computed with.
+    xtol : float
+        Tolerance of each edge, rad/s.
+
+    Returns
+    -------
+    PlaneBand
+    """
+    xtol = validation.real("xtol", xtol, low=0.0, low_open=True, unit="rad/s")
+    omega = response.omega
+    with np.errstate(invalid="ignore"):
+        unstable = response.valid & (response.out_of_plane_multiplier >= 1.0)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], unstable.astype(int), [0]])))
+    runs = edges.reshape(-1, 2)
+    if not len(runs):
+        return PlaneBand([], [], "stable out of the plane at every frequency with an orbit")
+    # between two stable neighbours of one curve: the out-of-plane multipliers only
+    hb = BallHarmonicBalance(params, harmonics=harmonics, stability=False)
+
+    def followable(k):
+        # a stable orbit of the curve, with its out-of-plane multiplier
+        if not (0 <= k < len(omega) and response.valid[k] and response.stable[k]):
+            return False
+        x = response.x_amplitude[k]
+        on_curve = any(abs(o.x_amplitude - x) <= 1e-9 * x for o in response.orbits[k])
+        return on_curve and bool(np.isfinite(response.out_of_plane_multiplier[k]))
+
+    def edge(j, fallback):
+        # the crossing between omega[j] and omega[j + 1], or the grid's frequency
+        if not (followable(j) and followable(j + 1)):
+            return fallback, False
+        try:
+            return float(_plane_crossing(hb, response, j, xtol)), True
+        except _NoCrossing:
+            return fallback, False
+
+    intervals, refined = [], []
+    for first, stop in runs:  # unstable at omega[first] ... omega[stop - 1]
+        low, low_refined = edge(first - 1, float(omega[first]))
+        high, high_refined = edge(stop - 1, float(omega[stop - 1]))
+        intervals.append((low, high))
+        refined.append((low_refined, high_refined))
+    n_refined = sum(map(sum, refined))
+    return PlaneBand(intervals, refined, (
+        f"unstable out of the plane at {', '.join(f'{a:.6g}–{b:.6g}' for a, b in intervals)} "
+        f"rad/s ({n_refined} of {2 * len(intervals)} edges refined)"))  # fmt: skip

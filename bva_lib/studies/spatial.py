@@ -19,7 +19,7 @@ import numpy as np
 from ..solvers.integrate import COMPLETED, FAILED, integrate
 from ..solvers.settle import CONVERGED, settle
 from ..system import spatial, validation
-from .response import _refined_min, frequency_response
+from .response import _refined_min, frequency_response, out_of_plane_band
 
 __all__ = [
     "SpatialRun",
@@ -434,12 +434,16 @@ class PlanarBand:
         NaN where there is none (see ``status``).
     status : ndarray of str, shape (levels, frequencies)
         The :func:`bva_lib.frequency_response` status.
+    bands : list of PlaneBand
+        Per level, the unstable intervals with their edges refined between the
+        frequencies (:func:`bva_lib.out_of_plane_band`).
     """
 
     omega: np.ndarray
     force_g: np.ndarray
     multiplier: np.ndarray
     status: np.ndarray
+    bands: list
 
     @property
     def unstable(self):
@@ -448,10 +452,9 @@ class PlanarBand:
             return self.multiplier >= 1.0
 
     def intervals(self, level):
-        """The unstable frequency intervals at force level index ``level``, as (low, high)."""
-        mask = self.unstable[level]
-        edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(int), [0]])))
-        return [(float(self.omega[a]), float(self.omega[b - 1])) for a, b in edges.reshape(-1, 2)]
+        """The unstable frequency intervals at force level index ``level``, as (low, high)
+        in rad/s, their edges refined (``bands[level].intervals``)."""
+        return self.bands[level].intervals
 
 
 def planar_band(params, omega, force_g, *, from_rest=True):
@@ -480,11 +483,13 @@ def planar_band(params, omega, force_g, *, from_rest=True):
     levels = validation.reals("force_g", force_g, low=0.0, low_open=True)
     multiplier = np.full((levels.size, omega.size), np.nan)
     status = np.empty((levels.size, omega.size), dtype=object)
+    bands = []
     for i, level in enumerate(levels):
         forced = dataclasses.replace(params, f0=float(level) * params.g)
         response = frequency_response(forced, omega, check_from_rest=from_rest)
         multiplier[i], status[i] = response.out_of_plane_multiplier, response.status
-    return PlanarBand(omega, levels, multiplier, status)
+        bands.append(out_of_plane_band(forced, response))
+    return PlanarBand(omega, levels, multiplier, status, bands)
 
 
 @dataclass(frozen=True)
