@@ -3,11 +3,11 @@
 Two chapters that compute the same thing (the nonlinear optimum of chapter 08, searched
 again by chapter 12) get one computation: a function wrapped by :func:`cached` stores
 its result in the folder named by the environment variable ``BVA_CACHE``, under a key
-made of the function's name, its arguments and a hash of the library's source. The
-book's build sets ``BVA_CACHE``; interactive use does not, and then nothing is stored or
-read. A changed library gives other keys, so a stale result is never returned. Chapters
-executed at the same time wait for each other's result instead of computing it twice (a
-lock file per key).
+made of the function's name, its arguments and a hash of the library's source (and of
+the versions of Python, NumPy and SciPy). The book's build sets ``BVA_CACHE``;
+interactive use does not, and then nothing is stored or read. A changed library gives
+other keys, so a stale result is never returned. Chapters executed at the same time wait
+for each other's result instead of computing it twice (a lock file per key).
 """
 
 import fcntl
@@ -25,8 +25,14 @@ ENVIRONMENT = "BVA_CACHE"
 
 @functools.cache
 def library_hash():
-    """A hash of every source file of :mod:`bva_lib` (their paths and contents), hex."""
-    digest = hashlib.sha256()
+    """A hash of every source file of :mod:`bva_lib` (their paths and contents) and of the
+    versions of Python, NumPy and SciPy that compute with it, hex."""
+    import sys
+
+    import numpy
+    import scipy
+
+    digest = hashlib.sha256(f"{sys.version} {numpy.__version__} {scipy.__version__}".encode())
     root = Path(__file__).parent
     for path in sorted(root.rglob("*.py")):
         digest.update(str(path.relative_to(root)).encode())

@@ -429,6 +429,26 @@ def glued_values(notebook):
     return values
 
 
+SETTING = "absorber_setting_md"  # chapter 02's sentence on how the absorber is set
+
+
+def glued_markdown(notebook, name):
+    """The Markdown form of the value glued as ``name`` in an executed notebook.
+
+    myst-nb pastes Markdown (``{glue:md}``) only within the notebook that glued it, so a
+    page written by this script takes the text from the executed notebook of the same
+    build. Raises ``KeyError`` when the notebook glued no Markdown under ``name``.
+    """
+    for cell in json.loads(Path(notebook).read_text())["cells"]:
+        for output in cell.get("outputs", []):
+            scrap = output.get("metadata", {}).get("scrapbook")
+            if scrap and scrap["name"] == name:
+                markdown = output["data"].get(scrap["mime_prefix"] + "text/markdown")
+                if markdown is not None:
+                    return markdown
+    raise KeyError(f"{notebook}: no Markdown glued as {name!r}")
+
+
 def system_results_page(executed, path):
     """The results page of a book for the system of the structure file ``path``.
 
@@ -455,7 +475,7 @@ def system_results_page(executed, path):
         rows.append(
             f"| {label} | {number} | {{doc}}`ch. {int(chapter[:2])} <executed/{chapter}>` |"
         )
-    setting = "{glue:md}`executed/02_linear_afc.ipynb::absorber_setting_md:myst`"
+    setting = glued_markdown(Path(executed) / "02_linear_afc.ipynb", SETTING)
     return "\n".join([
         "# This system's results",
         "",
@@ -504,7 +524,7 @@ def _mark_intro(source, path):
     note = (
         "\n\n```{note}\nThis site was built for the structure in "
         f"`{Path(path).name}` (`make book PARAMS=...`), not for the paper's system. "
-        "{glue:md}`executed/02_linear_afc.ipynb::absorber_setting_md:myst`\n```\n"
+        f"{glued_markdown(Path(source) / 'executed' / '02_linear_afc.ipynb', SETTING)}\n```\n"
     )
     paper_line = (
         "- {doc}`results`: every number the paper prints beside ours, in one table, with the\n"

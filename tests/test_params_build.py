@@ -122,7 +122,7 @@ def test_the_results_page_gives_the_system_s_own_numbers(site):
     page = text("results.html")
     assert "This system's results" in page and "tall_tower_given.yaml" in page
     assert "5.7712 m" in page  # the tower's bare peak, as in chapter 02
-    assert "R̄ = 9.9 m, n_η = 0.09 1/s" in page  # the file's absorber
+    assert r"R̄ = 9.9 m, \(n_\eta\) = 0.09 1/s" in page  # the file's absorber, typeset
     assert "agrees" not in page and "3.774" not in page  # no comparison with the paper's
     assert "Where the planar results hold" in page  # from chapter 12 of this build
     assert "At 0.012 g the ball stays in its plane" in page
