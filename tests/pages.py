@@ -59,3 +59,34 @@ def page_faults(path):
             if model.get("model_name") in PROGRESS_MODELS:
                 faults.append(f"progress bar widget in {Path(path).stem}")
     return faults
+
+
+# a symbol written as its code name or with a plain underscore instead of typeset
+PLAIN_SYMBOLS = re.compile(
+    r"(?<![\\\w])(?:rbar|n_eta|n_x|omega\d?|mu_[sk]|R_B\w*|f0_g|A[12])\b|n_η|ω_abs"
+)  # not a TeX command (\omega) left for MathJax in an output
+_NOT_PROSE = re.compile(
+    r'<div class="cell_input.*?</div>\s*</div>|<pre.*?</pre>|<code.*?</code>'
+    r'|<span class="math[^"]*">.*?</span>|<div class="math[^"]*">.*?</div>|<script.*?</script>',
+    re.S,
+)
+
+
+def plain_symbols(page_html):
+    """Symbols a built page writes in its prose (text, tables, captions) as plain names.
+
+    Code, its output in ``<pre>`` blocks and typeset mathematics are left out: what is
+    left is what a reader reads, where $\\bar R$ must not read ``rbar`` nor $n_\\eta$
+    ``n_η``.
+
+    Returns
+    -------
+    list of str
+        Each plain name with some words around it, empty for a clean page.
+    """
+    import html
+
+    main = page_html[page_html.find("<main") : page_html.find("</main>")]
+    text = html.unescape(re.sub(r"<[^>]+>", " ", _NOT_PROSE.sub(" ", main)))
+    text = re.sub(r"\s+", " ", text)
+    return [text[max(0, m.start() - 40) : m.end() + 20] for m in PLAIN_SYMBOLS.finditer(text)]

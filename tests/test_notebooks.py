@@ -5,7 +5,7 @@ import re
 from pathlib import Path
 
 import pytest
-from pages import page_faults
+from pages import page_faults, plain_symbols
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
@@ -416,3 +416,20 @@ def test_the_pages_show_no_check_cell_progress_bar_or_collapsed_code_open(built_
         source = load(ROOT / "notebooks" / f"{name}.ipynb")
         hidden = sum("hide-input" in c["metadata"].get("tags", []) for c in source["cells"])
         assert page.count("tag_hide-input") >= hidden, name
+
+
+def test_the_prose_writes_symbols_typeset(built_site):
+    pages = [built_site / "executed" / f"{name}.html" for name in EXPECTED]
+    pages += [built_site / "results.html", built_site / "intro.html"]
+    found = {page.stem: plain_symbols(page.read_text()) for page in pages}
+    assert not any(found.values()), {name: hits for name, hits in found.items() if hits}
+
+
+def test_the_symbol_check_finds_a_plain_name():
+    page = (
+        '<main><p>Here <span class="math notranslate nohighlight">\\(n_\\eta\\)</span> = 0.18'
+        "</p><pre>rbar = 4.5</pre><p>and {}</p></main>"
+    )
+    assert plain_symbols(page.format("nothing else")) == []
+    for plain in ("n_η = 0.2 1/s", "for every rbar", "A1 stays above A2", "mu_s"):
+        assert plain_symbols(page.format(plain)), plain

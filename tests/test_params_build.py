@@ -9,6 +9,7 @@ from pathlib import Path
 
 import other_books
 import pytest
+from pages import plain_symbols
 
 ROOT = Path(__file__).resolve().parent.parent
 SITE = other_books.SITE  # the tall tower with the ball radius a user first thinks of
@@ -110,6 +111,16 @@ def test_the_notebooks_derive_the_forcing_frequency_from_the_system(site):
     for name in ("04_friction_time", "06_contact_reaction", "11_sliding"):
         page = (site / "executed" / f"{name}.html").read_text()
         assert f"ω = {omega2:.7f} rad/s" in page, name  # the status line of the run
+
+
+def test_the_tower_s_prose_writes_symbols_typeset(site):
+    pages = [
+        *sorted((site / "executed").glob("*.html")),
+        site / "results.html",
+        site / "intro.html",
+    ]
+    found = {page.stem: plain_symbols(page.read_text()) for page in pages}
+    assert not any(found.values()), {name: hits for name, hits in found.items() if hits}
 
 
 def test_the_results_page_gives_the_system_s_own_numbers(site):

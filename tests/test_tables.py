@@ -122,6 +122,9 @@ def test_status_line_is_markdown_text_with_full_sentences():
         "**The run from rest.** Integrated to 200 s. Converged after 40 periods."
     )
     assert str(status_line("Empty", "")) == "**Empty.** "
+    typeset_line = status_line("Step 2", "flat for n_η = 0.1 1/s")
+    assert typeset_line.text == "**Step 2.** Flat for $n_\\eta$ = 0.1 1/s."
+    assert typeset_line.plain == "Step 2. Flat for n_η = 0.1 1/s."
 
 
 def test_a_library_sentence_is_typeset_for_the_page():
@@ -132,3 +135,7 @@ def test_a_library_sentence_is_typeset_for_the_page():
     assert isinstance(shown, MarkdownText) and "n_η" in message
     assert "$n_\\eta$" in shown.text and "n_η" not in shown.text
     assert shown.text.replace("$n_\\eta$", "n_η") == message  # nothing else changed
+    from IPython.core.formatters import DisplayFormatter
+
+    data, _ = DisplayFormatter().format(shown)
+    assert data == {"text/plain": message, "text/markdown": shown.text}  # glue:text, glue:md

@@ -160,17 +160,26 @@ def markdown_table(rows, headers, align=None, formats=None):
 class MarkdownText:
     """A line of Markdown, displayed as text by Jupyter and myst-nb (not as raw output).
 
+    Its plain-text form (``text/plain``, what ``{glue:text}`` pastes and a terminal shows)
+    is ``plain``: the sentence before its symbols were typeset, or the Markdown itself.
+
     Attributes
     ----------
     text : str
         The Markdown source.
+    plain : str
+        The same line as plain text.
     """
 
-    def __init__(self, text):
+    def __init__(self, text, plain=None):
         self.text = str(text)
+        self.plain = self.text if plain is None else str(plain)
 
     def _repr_markdown_(self):
         return self.text
+
+    def _repr_pretty_(self, printer, cycle):
+        printer.text(self.plain)
 
     def __str__(self):
         return self.text
@@ -197,10 +206,10 @@ def typeset(text):
     -------
     MarkdownText
     """
-    text = str(text)
-    for plain, math in SYMBOLS.items():
-        text = text.replace(plain, math)
-    return MarkdownText(text)
+    plain = markdown = str(text)
+    for name, math in SYMBOLS.items():
+        markdown = markdown.replace(name, math)
+    return MarkdownText(markdown, plain=plain)
 
 
 def status_line(label, *sentences):
@@ -227,4 +236,5 @@ def status_line(label, *sentences):
             continue
         sentence = sentence[0].upper() + sentence[1:]
         parts.append(sentence if sentence.endswith((".", "!", "?")) else sentence + ".")
-    return MarkdownText(f"**{label}.** " + " ".join(parts))
+    line = typeset(" ".join(parts))
+    return MarkdownText(f"**{label}.** {line.text}", plain=f"{label}. {line.plain}")
