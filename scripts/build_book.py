@@ -35,6 +35,7 @@ import importlib.util
 import json
 import math
 import os
+import re
 import resource
 import shutil
 import subprocess
@@ -83,22 +84,54 @@ def _cpu_seconds():
 
 
 def _hide_injected_parameters(path, cpu_seconds=None):
-    """Collapse papermill's injected-parameters cell in the book (tag ``hide-cell``).
+    """Finish an executed notebook for the book, in place.
 
-    ``cpu_seconds``, the processor time of the execution (kernel included), is recorded
-    in the notebook's metadata as ``bva.cpu_s`` (for ``make bench``).
+    Collapses papermill's injected-parameters cell (tag ``hide-cell``), stores every
+    figure with a palette (:func:`compact_figure`), and records ``cpu_seconds``, the
+    processor time of the execution (kernel included), in the notebook's metadata as
+    ``bva.cpu_s`` (for ``make bench``).
     """
     notebook = json.loads(path.read_text())
     if cpu_seconds is not None:
         notebook["metadata"].setdefault("bva", {})["cpu_s"] = round(cpu_seconds, 2)
-    changed = False
     for cell in notebook["cells"]:
         tags = cell.setdefault("metadata", {}).setdefault("tags", [])
         if "injected-parameters" in tags and "hide-cell" not in tags:
             tags.append("hide-cell")
-            changed = True
-    if changed or cpu_seconds is not None:
-        path.write_text(json.dumps(notebook, indent=1, ensure_ascii=False) + "\n")
+        for output in cell.get("outputs", []):
+            data = output.get("data", {})
+            for key in data:  # shown figures and glued ones (papermill's record of a glue)
+                if key.endswith("image/png"):
+                    data[key] = compact_figure(data[key])
+    path.write_text(json.dumps(notebook, indent=1, ensure_ascii=False) + "\n")
+
+
+def compact_figure(png_base64):
+    """A notebook's PNG figure (base64) stored with a palette of 256 colours.
+
+    Matplotlib writes opaque figures as 32-bit RGBA; the book's line drawings hold a
+    few thousand colours, mostly the antialiased edges of lines. Median-cut to 256
+    colours without dithering, the same figure takes about 60 % fewer bytes in the
+    site's pictures and in the notebooks it offers for download. Measured on the
+    book's 38 figures: at most 9 % of the pixels change, 99 % of all pixels are within
+    5 of 255 levels of the original, and the largest change (68 levels) is on a few
+    antialiased edge pixels. A figure with transparent pixels is left as it is.
+    Deterministic: the same figure gives the same bytes.
+    """
+    import base64
+    import io
+
+    from PIL import Image
+
+    image = Image.open(io.BytesIO(base64.b64decode(png_base64)))
+    if image.mode == "P" or (image.mode == "RGBA" and image.getextrema()[3][0] < 255):
+        return png_base64
+    palette = image.convert("RGB").quantize(
+        colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
+    )
+    buffer = io.BytesIO()
+    palette.save(buffer, format="PNG", optimize=True)
+    return base64.b64encode(buffer.getvalue()).decode() + "\n"
 
 
 def _failure_message(notebook, error):
@@ -342,19 +375,34 @@ def build_site(source_dir, html_dir, config=CONFIG):
     return html_dir / "index.html"
 
 
+FONTAWESOME_SCRIPT = re.compile(
+    r'<script defer src="[^"]*_static/scripts/fontawesome\.js[^"]*"></script>\n?'
+)
+
+
 def _prune_site(html_dir):
-    """Remove what the theme copies into a site but no page loads.
+    """Remove what the theme copies into a site but no page needs.
 
     Source maps of its scripts and styles (``*.map``, for debugging the theme), its
     message catalogues (``_static/locales``, read when the HTML is written, not by the
-    browser) and the older font formats of its icon font (ttf; every current browser
-    reads the woff2 the style sheet names first). The browser tests check that no page
-    asks for any of them.
+    browser), the older font formats of its icon font (ttf; every current browser
+    reads the woff2 the style sheet names first), and Font Awesome's script
+    (``scripts/fontawesome.js``, 1.5 MB: every icon of Font Awesome as SVG, put in
+    place of the ``<i class="fa-...">`` tags). The theme's style sheet already draws
+    those icons from the woff2 icon fonts, so each page loses only the script's tag.
+    The browser tests check that no page asks for any of them.
     """
     static = Path(html_dir) / "_static"
     for path in list(static.rglob("*.map")) + list(static.rglob("webfonts/*.ttf")):
         path.unlink()
     shutil.rmtree(static / "locales", ignore_errors=True)
+    for name in ("fontawesome.js", "fontawesome.js.LICENSE.txt"):
+        (static / "scripts" / name).unlink(missing_ok=True)
+    for page in Path(html_dir).rglob("*.html"):
+        text = page.read_text()
+        pruned = FONTAWESOME_SCRIPT.sub("", text)
+        if pruned != text:
+            page.write_text(pruned)
 
 
 def notebook_parameters(notebook, system):

@@ -49,21 +49,32 @@ class Package:
 
 FONTS = ("woff2", "woff")
 
+# The TeX extensions MathJax autoloads for the macros the pages use (measured: the book's
+# pages ask for boldsymbol only). A page that needs another one asks for a file the site
+# does not have, and the browser tests fail naming it: add its name here.
+MATHJAX_EXTENSIONS = ("boldsymbol",)
+
 PACKAGES = (
     Package(
         "mathjax",
         "3.2.2",
         "sha512-Bt+SSVU8eBG27zChVewOicYs7Xsdt40qm4+UpHyX7k0/O9NliPc+x77k1/FEsPsjKPZGJvtRZM1vO+geW0OhGw==",
         {
-            # the combined component the pages load, the TeX extensions it may autoload
-            # (boldsymbol, ...), its fonts (woff, which every browser reads), and the
-            # menu's accessibility and user-interface modules; not the speech engine,
-            # the other combined components or the other font formats
+            # the combined component the pages load (it holds the menu, ui/menu), the
+            # TeX extensions the book's pages autoload (MATHJAX_EXTENSIONS), its fonts
+            # (woff, which every browser reads), and the accessibility modules the menu
+            # loads when a reader turns them on; not the other combined components, the
+            # other extensions and font formats, or the user-interface modules the
+            # combined component holds
             "package/es5/tex-mml-chtml.js": "mathjax/tex-mml-chtml.js",
-            "package/es5/input/tex/extensions": "mathjax/input/tex/extensions",
+            **{
+                f"package/es5/input/tex/extensions/{name}.js": (
+                    f"mathjax/input/tex/extensions/{name}.js"
+                )
+                for name in MATHJAX_EXTENSIONS
+            },
             "package/es5/output/chtml/fonts/woff-v2": "mathjax/output/chtml/fonts/woff-v2",
             "package/es5/a11y": "mathjax/a11y",
-            "package/es5/ui": "mathjax/ui",
             "package/LICENSE": "mathjax/LICENSE",
         },
     ),

@@ -88,6 +88,34 @@ def test_the_site_names_no_outside_script(built_site):
     assert not offenders
 
 
+SITE_BUDGET = 15_000_000  # bytes: the built site, pages, pictures and vendored files
+
+
+def test_the_site_weighs_at_most_its_budget_and_draws_icons_from_the_font(built_site, browser):
+    files = [p for p in built_site.rglob("*") if p.is_file()]
+    total = sum(p.stat().st_size for p in files)
+    assert total <= SITE_BUDGET, f"the site weighs {total / 1e6:.2f} MB"
+    assert not any(p.name.startswith("fontawesome.js") for p in files)  # 1.5 MB of SVG icons
+    with serve(built_site) as base:
+        page, log = open_page(browser, base)
+        try:
+            page.goto(base + "intro.html", wait_until="networkidle")
+            icon = page.evaluate(
+                """() => {
+                const shown = [...document.querySelectorAll("i.fa-solid")].filter(
+                    (i) => i.getBoundingClientRect().width > 0);
+                const i = shown[0], before = getComputedStyle(i, "::before");
+                return {font: before.fontFamily, glyph: before.content, shown: shown.length,
+                        width: i.getBoundingClientRect().width};
+            }"""
+            )
+        finally:
+            page.context.close()
+    assert "Font Awesome" in icon["font"] and icon["glyph"] not in ("", "none"), icon
+    assert icon["shown"] >= 3 and icon["width"] > 5, icon  # drawn, not an empty box
+    assert not log.failed, log.failed
+
+
 # The checks above must be able to fail: break a copy of a page and look again.
 
 

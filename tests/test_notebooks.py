@@ -433,3 +433,56 @@ def test_the_symbol_check_finds_a_plain_name():
     assert plain_symbols(page.format("nothing else")) == []
     for plain in ("n_η = 0.2 1/s", "for every rbar", "A1 stays above A2", "mu_s"):
         assert plain_symbols(page.format(plain)), plain
+
+
+def test_a_figure_is_stored_with_a_palette_close_to_the_original(build_book):
+    import base64
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from PIL import Image
+
+    def png(figure, **kwargs):
+        buffer = io.BytesIO()
+        figure.savefig(buffer, format="png", dpi=110, **kwargs)
+        plt.close(figure)
+        return base64.b64encode(buffer.getvalue()).decode()
+
+    figure, axes = plt.subplots()
+    t = np.linspace(0, 20, 400)
+    axes.plot(t, np.sin(t), t, np.cos(t) * np.exp(-t / 9), "--")
+    axes.fill_between(t, -0.2, 0.2, alpha=0.3, label="band")
+    axes.legend()
+    original = png(figure)
+    compact = build_book.compact_figure(original)
+    assert compact == build_book.compact_figure(original)  # the same bytes every time
+    assert len(compact) < 0.6 * len(original)
+
+    def pixels(data):
+        return Image.open(io.BytesIO(base64.b64decode(data)))
+
+    assert pixels(compact).mode == "P"
+    a, b = (np.asarray(pixels(d).convert("RGB"), float) for d in (original, compact))
+    error = np.abs(a - b).max(axis=2)
+    assert np.percentile(error, 99) <= 8 and (error > 0).mean() < 0.15
+    figure, _ = plt.subplots()
+    transparent = png(figure, transparent=True)
+    assert build_book.compact_figure(transparent) == transparent  # left as it is
+
+
+def test_the_executed_notebooks_store_their_figures_with_a_palette(executed_notebooks):
+    import base64
+    import io
+
+    from PIL import Image
+
+    for name in EXPECTED:
+        for cell in load(executed_notebooks[name])["cells"]:
+            for output in cell.get("outputs", []):
+                if "image/png" in output.get("data", {}):
+                    data = base64.b64decode(output["data"]["image/png"])
+                    assert Image.open(io.BytesIO(data)).mode == "P", name
