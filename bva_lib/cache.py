@@ -17,7 +17,7 @@ import os
 import pickle
 from pathlib import Path
 
-__all__ = ["ENVIRONMENT", "cached", "library_hash"]
+__all__ = ["ENVIRONMENT", "cached", "library_hash", "source_hash"]
 
 ENVIRONMENT = "BVA_CACHE"
 """The environment variable that names the cache's folder (unset: no cache)."""
@@ -27,13 +27,18 @@ ENVIRONMENT = "BVA_CACHE"
 def library_hash():
     """A hash of every source file of :mod:`bva_lib` (their paths and contents) and of the
     versions of Python, NumPy and SciPy that compute with it, hex."""
+    return source_hash(Path(__file__).parent)
+
+
+def source_hash(root):
+    """:func:`library_hash` of the Python package in the folder ``root``, hex."""
     import sys
 
     import numpy
     import scipy
 
     digest = hashlib.sha256(f"{sys.version} {numpy.__version__} {scipy.__version__}".encode())
-    root = Path(__file__).parent
+    root = Path(root)
     for path in sorted(root.rglob("*.py")):
         digest.update(str(path.relative_to(root)).encode())
         digest.update(path.read_bytes())

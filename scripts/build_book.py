@@ -83,7 +83,7 @@ def _cpu_seconds():
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
-def _hide_injected_parameters(path, cpu_seconds=None):
+def _finish_executed(path, cpu_seconds=None):
     """Finish an executed notebook for the book, in place.
 
     Collapses papermill's injected-parameters cell (tag ``hide-cell``), stores every
@@ -184,7 +184,7 @@ def _execute_one(notebook, target, parameters, timeout, sockets=None):
     finally:
         if own:
             shutil.rmtree(sockets, ignore_errors=True)
-    _hide_injected_parameters(Path(target), cpu_seconds=_cpu_seconds() - cpu_before)
+    _finish_executed(Path(target), cpu_seconds=_cpu_seconds() - cpu_before)
 
 
 FAILED_EXIT = 3  # the exit status of ``--execute-one`` when the notebook raised
@@ -456,6 +456,15 @@ SYSTEM_RESULTS = [
 ]  # fmt: skip
 
 
+def _glued_outputs(notebook):
+    """``(name, data, mime_prefix)`` of every value glued in an executed notebook."""
+    for cell in json.loads(Path(notebook).read_text())["cells"]:
+        for output in cell.get("outputs", []):
+            scrap = output.get("metadata", {}).get("scrapbook")
+            if scrap:
+                yield scrap["name"], output["data"], scrap["mime_prefix"]
+
+
 def glued_values(notebook):
     """The values glued in an executed notebook, by name.
 
@@ -465,15 +474,13 @@ def glued_values(notebook):
     import ast
 
     values = {}
-    for cell in json.loads(Path(notebook).read_text())["cells"]:
-        for output in cell.get("outputs", []):
-            scrap = output.get("metadata", {}).get("scrapbook")
-            text = output["data"].get(scrap["mime_prefix"] + "text/plain") if scrap else None
-            if text is not None:
-                try:
-                    values[scrap["name"]] = ast.literal_eval(text)
-                except (ValueError, SyntaxError):
-                    values[scrap["name"]] = text
+    for name, data, prefix in _glued_outputs(notebook):
+        text = data.get(prefix + "text/plain")
+        if text is not None:
+            try:
+                values[name] = ast.literal_eval(text)
+            except (ValueError, SyntaxError):
+                values[name] = text
     return values
 
 
@@ -487,13 +494,9 @@ def glued_markdown(notebook, name):
     page written by this script takes the text from the executed notebook of the same
     build. Raises ``KeyError`` when the notebook glued no Markdown under ``name``.
     """
-    for cell in json.loads(Path(notebook).read_text())["cells"]:
-        for output in cell.get("outputs", []):
-            scrap = output.get("metadata", {}).get("scrapbook")
-            if scrap and scrap["name"] == name:
-                markdown = output["data"].get(scrap["mime_prefix"] + "text/markdown")
-                if markdown is not None:
-                    return markdown
+    for glued, data, prefix in _glued_outputs(notebook):
+        if glued == name and prefix + "text/markdown" in data:
+            return data[prefix + "text/markdown"]
     raise KeyError(f"{notebook}: no Markdown glued as {name!r}")
 
 

@@ -53,9 +53,20 @@ def test_a_changed_library_reads_nothing_of_the_old_one(folder, monkeypatch):
     assert calls == [(3, 0), (3, 0)]
 
 
-def test_the_library_hash_follows_its_source():
-    digest = cache.library_hash()
-    assert len(digest) == 64 and digest == cache.library_hash()
+def test_the_library_hash_follows_its_source(tmp_path):
+    import shutil
+    from pathlib import Path
+
+    package = Path(cache.__file__).parent
+    copy = tmp_path / "bva_lib"
+    shutil.copytree(package, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    assert cache.source_hash(copy) == cache.library_hash()  # paths and contents only
+    assert len(cache.library_hash()) == 64
+    (copy / "cache.py").write_text((copy / "cache.py").read_text() + "# changed\n")
+    assert cache.source_hash(copy) != cache.library_hash()
+    (copy / "cache.py").write_text((package / "cache.py").read_text())
+    (copy / "another.py").write_text("")
+    assert cache.source_hash(copy) != cache.library_hash()  # a new module counts too
 
 
 def test_two_processes_at_once_compute_it_once(folder):
