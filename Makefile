@@ -38,6 +38,7 @@ $(ENV_STAMP): environment.txt
 $(PKG_STAMP): $(ENV_STAMP) pyproject.toml
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
 		--no-build-isolation -e .
+	$(BIN)/python -m bva_lib.solvers.dop853  # the compiled integrator, into Numba's cache
 	touch $@
 
 venv: $(PKG_STAMP)

@@ -3,11 +3,14 @@
 ``make bench`` runs this script. It measures, on this machine and in this order:
 
 - the **reference computation**: 10 brute-force steady states of the paper's system
-  (``bva_lib.steady_state`` from rest, ten frequencies from 1.1 to 1.5 rad/s), timed at
-  the start and at the end of the run; every other time is also given as a ratio to
-  its mean, so that figures from different machines can be compared;
+  (``bva_lib.steady_state`` from rest on SciPy's ``solve_ivp``, ``compiled=False``, ten
+  frequencies from 1.1 to 1.5 rad/s), timed at the start and at the end of the run;
+  every other time is also given as a ratio to its mean, so that figures from different
+  machines can be compared (the reference does not change when the library gets faster);
 - ``frequency_response`` per frequency (61 frequencies, best of 5) against the
-  brute-force baseline (``steady_state`` at the same frequencies), with their agreement;
+  brute-force baseline (``steady_state`` at the same frequencies on ``solve_ivp``, the
+  baseline of the target), with their agreement, and against the same brute force on the
+  library's compiled integrator;
 - the explorer's time per slider move (processor time of this process), in the linear
   view and in the nonlinear views, at the smallest and the largest force of its slider;
 - every notebook's execution (wall and processor time, kernel included), as
@@ -73,7 +76,7 @@ def reference_seconds():
     """Wall time of the reference computation: 10 brute-force steady states, s."""
     started = time.perf_counter()
     for omega in REFERENCE_OMEGA:
-        bva_lib.steady_state(bva_lib.PAPER, float(omega))
+        bva_lib.steady_state(bva_lib.PAPER, float(omega), compiled=False)
     return time.perf_counter() - started
 
 
@@ -87,8 +90,12 @@ def frequency_response_speed():
         response = bva_lib.frequency_response(params, omega)
         runs.append(time.perf_counter() - started)
     started = time.perf_counter()
-    brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11) for w in omega]
+    brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11, compiled=False)
+             for w in omega]  # fmt: skip
     brute_s = (time.perf_counter() - started) / omega.size
+    started = time.perf_counter()
+    compiled = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11) for w in omega]
+    compiled_s = (time.perf_counter() - started) / omega.size
     new_s = min(runs) / omega.size
     x = np.array([s.x_amplitude for s in brute])
     mu = np.array([s.mu_max for s in brute])
@@ -97,6 +104,17 @@ def frequency_response_speed():
         "harmonic_balance_ms_per_frequency": 1e3 * new_s,
         "brute_force_ms_per_frequency": 1e3 * brute_s,
         "speedup": brute_s / new_s,
+        "compiled_brute_force_ms_per_frequency": 1e3 * compiled_s,
+        "speedup_over_compiled_brute_force": compiled_s / new_s,
+        "largest_relative_difference_compiled_x": float(
+            np.max(
+                np.abs(
+                    np.array([s.x_amplitude for s in compiled])
+                    / np.array([s.x_amplitude for s in brute])
+                    - 1
+                )
+            )
+        ),  # fmt: skip
         "largest_relative_difference_x": float(np.max(np.abs(response.x_amplitude / x - 1))),
         "largest_relative_difference_mu": float(np.max(np.abs(response.mu_max / mu - 1))),
     }
@@ -176,7 +194,7 @@ def main(argv=None):
     reference = (first + last) / 2
     result["reference"] = {
         "what": "10 brute-force steady states of the paper's system (bva_lib.steady_state "
-        "from rest at 1.1 to 1.5 rad/s), wall time",
+        "from rest at 1.1 to 1.5 rad/s, on solve_ivp), wall time",
         "first_s": first,
         "last_s": last,
         "mean_s": reference,
@@ -214,7 +232,10 @@ def main(argv=None):
     print(f"reference: {reference:.2f} s (first {first:.2f}, last {last:.2f})")
     fr = result["frequency_response"]
     print(f"frequency_response: {fr['harmonic_balance_ms_per_frequency']:.2f} ms per frequency, "
-          f"{fr['speedup']:.0f} times brute force")  # fmt: skip
+          f"{fr['speedup']:.0f} times brute force on solve_ivp "
+          f"({fr['brute_force_ms_per_frequency']:.1f} ms), "
+          f"{fr['speedup_over_compiled_brute_force']:.1f} times brute force compiled "
+          f"({fr['compiled_brute_force_ms_per_frequency']:.2f} ms)")  # fmt: skip
     for name, seconds in result["explorer_s"].items():
         print(f"explorer, {name}: {seconds:.3f} s")
     for name, times in result["chapters"].items():

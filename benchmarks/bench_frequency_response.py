@@ -4,8 +4,8 @@ Both run in this process on the same machine, over the same 61 frequencies
 (1.0 <= omega <= 1.6 rad/s, the paper's system):
 
 - baseline, brute force: ``bva_lib.steady_state`` at each frequency, i.e.
-  ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-9, atol 1e-11) from rest until the
-  once-per-period state has converged;
+  ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-9, atol 1e-11, ``compiled=False``)
+  from rest until the once-per-period state has converged;
 - new: ``bva_lib.frequency_response`` (harmonic balance, pseudo-arclength
   continuation, Floquet stability), all 61 frequencies in one call.
 
@@ -60,7 +60,8 @@ def main():
     check_cost = min(runs) / min(planar_only)
 
     start = time.perf_counter()
-    brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11) for w in omega]
+    brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11, compiled=False)
+             for w in omega]  # fmt: skip
     brute_time = (time.perf_counter() - start) / omega.size
 
     x_brute = np.array([s.x_amplitude for s in brute])

@@ -143,7 +143,7 @@ def glue_items(comparisons, prefix="paper"):
     A notebook glues them itself::
 
         for name, value in glue_items(comparisons):
-            myst_nb.glue(name, value, display=False)
+            glue(name, value, display=False)  # bva_lib.faces.glue
 
     Returns
     -------

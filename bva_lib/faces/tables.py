@@ -3,7 +3,7 @@
 :func:`markdown_table` returns a :class:`MarkdownTable`. A notebook cell that ends
 with one shows it as a formatted table (Jupyter and myst-nb call
 ``_repr_markdown_``); ``str()`` gives the Markdown text, for a terminal, a file or
-``myst_nb.glue``. Nothing here imports IPython or Jupyter.
+:func:`bva_lib.faces.glue.glue`. Nothing here imports IPython or Jupyter.
 """
 
 import numbers

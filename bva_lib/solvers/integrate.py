@@ -5,6 +5,10 @@ model's domain is a named event function that falls through zero when the limit
 is crossed; the integration stops at the first one and the result names it,
 instead of returning states outside the model. An integrator failure is reported
 as such (``status="failed"``), never as a domain exit.
+
+Given the compiled kernel of the same equations (``kernel=(kind, parameters)``, see
+:mod:`bva_lib.system.kernels`), DOP853 runs compiled (:mod:`bva_lib.solvers.dop853`):
+the same algorithm, steps and events, at about a hundredth of the cost.
 """
 
 from dataclasses import dataclass, field
@@ -55,7 +59,7 @@ class Integration:
 
 
 def integrate(rhs, t_span, y0, *, events=None, rtol=1e-10, atol=1e-12, method="DOP853",
-              t_eval=None):  # fmt: skip
+              t_eval=None, kernel=None):  # fmt: skip
     """Integrate dy/dt = rhs(t, y) over ``t_span``, stopping at the first domain event.
 
     Parameters
@@ -72,12 +76,19 @@ def integrate(rhs, t_span, y0, *, events=None, rtol=1e-10, atol=1e-12, method="D
         string with ``{t}`` describing the exit.
     rtol, atol, method, t_eval
         As in :func:`scipy.integrate.solve_ivp`.
+    kernel : (int, ndarray), optional
+        The compiled kernel of the same equations and events, ``(kind, parameters)``
+        of :mod:`bva_lib.system.kernels`, its events in the order of ``events``: with
+        ``method="DOP853"`` the integration runs compiled, and ``rhs`` and the event
+        functions are not called.
 
     Returns
     -------
     Integration
     """
     events = events or {}
+    if kernel is not None and method == "DOP853":
+        return _integrate_compiled(kernel, t_span, y0, events, rtol, atol, t_eval)
     functions = []
     for function, _ in events.values():
         function.terminal, function.direction = True, -1
@@ -96,3 +107,25 @@ def integrate(rhs, t_span, y0, *, events=None, rtol=1e-10, atol=1e-12, method="D
     else:
         message = events[status][1].format(t=t_event)
     return Integration(status, message, t_event, result.t, result.y, result.sol)
+
+
+def _integrate_compiled(kernel, t_span, y0, events, rtol, atol, t_eval):
+    from . import dop853
+
+    kind, parameters = kernel
+    code, which, t_end, ts, y_eval, solution = dop853.run(
+        kind, parameters, len(events), t_span, y0, rtol=rtol, atol=atol, t_eval=t_eval
+    )
+    if t_eval is None:
+        t, y = ts, solution(ts)
+    else:
+        t, y = np.asarray(t_eval, dtype=float)[: len(y_eval)], y_eval.T
+    if code == dop853.FAILED_CODE:
+        return Integration(FAILED, f"the integrator failed at t = {t_end:.6g} s: Required "
+                           "step size is less than spacing between numbers.", None, t, y,
+                           solution)  # fmt: skip
+    if code == dop853.EVENT_CODE:
+        name = list(events)[which]
+        return Integration(name, events[name][1].format(t=t_end), float(t_end), t, y, solution)
+    return Integration(COMPLETED, f"completed: t = {t[-1]:.6g} s inside the model's domain",
+                       None, t, y, solution)  # fmt: skip

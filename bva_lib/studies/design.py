@@ -102,7 +102,7 @@ def size_absorber(params, carrier_mass, density=DENSITIES["steel"], band=None, n
     n_omega = validation.count("n_omega", n_omega, minimum=1)
     ball_mass = params.nu * carrier_mass
     radius = (3 * ball_mass / (4 * math.pi * density)) ** (1 / 3)
-    response = frequency_response(params, np.linspace(low, high, n_omega))
+    response = frequency_response(params, np.linspace(low, high, n_omega), planar_stability=False)
     in_contact = bool(response.valid.all())
     angle = float(np.nanmax(response.eta_amplitude))
     return AbsorberDesign(

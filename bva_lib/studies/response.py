@@ -22,7 +22,7 @@ import numpy as np
 from ..solvers.continuation import continuation as follow
 from ..solvers.floquet import floquet, floquet_batch
 from ..solvers.harmonic_balance import HarmonicBalance
-from ..system import model, spatial, validation
+from ..system import kernels, model, spatial, validation
 from ..system.contact import required_friction
 from .linear import linear_response
 
@@ -107,9 +107,10 @@ class PeriodicOrbit:
 class BallHarmonicBalance(HarmonicBalance):
     """Harmonic balance of the rolling ball model for one parameter set.
 
-    The residual and its partial derivatives come from
+    The residual and its partial derivatives are those of
     :func:`bva_lib.system.model.residual` and :func:`~bva_lib.system.model.residual_partials`
-    with the forcing written in the phase tau = omega t.
+    with the forcing written in the phase tau = omega t, computed by their compiled kernel
+    (:func:`bva_lib.system.kernels.rolling_residual`, a test checks that they agree).
 
     Parameters
     ----------
@@ -135,11 +136,13 @@ class BallHarmonicBalance(HarmonicBalance):
         harmonics = validation.count("harmonics", harmonics, 1)
         self.params = params
 
+        constants = kernels.parameters(params, 1.0)  # the force written in the phase
+
         def residual(phase, q, qd, qdd):
-            return model.residual(params, phase, q, qd, qdd, 1.0)
+            return kernels.rolling_residual(constants, phase, q, qd, qdd)
 
         def partials(phase, q, qd, qdd):
-            return model.residual_partials(params, phase, q, qd, qdd, 1.0)
+            return kernels.rolling_residual(constants, phase, q, qd, qdd, partials=True)[1:]
 
         super().__init__(residual, partials, 2, harmonics, samples, scale=max(params.f0, 1e-6))
         self.fine_tau = 2 * np.pi * np.arange(fine) / fine

@@ -33,7 +33,7 @@ import numpy as np
 from ..faces.progress import progress as progress_bar
 from ..solvers.integrate import COMPLETED, FAILED, integrate
 from ..solvers.settle import CONVERGED, NOT_CONVERGED, settle
-from ..system import validation
+from ..system import kernels, validation
 from ..system.model import scalar_rhs
 from .response import _refined_min
 from .steady import (
@@ -87,9 +87,11 @@ def _mode_after_stick_ends(models, mu_s, t, y):
     return -1 if tangential > 0 else 1  # friction opposes slip: R_tau = -mu_k R_N sign(v)
 
 
-def _segment(params, models, mode, t_span, y, *, options, frictionless, mu_s):
+def _segment(params, omega, models, mode, t_span, y, *, options, frictionless, mu_s, mu_k):
     """Integrate one mode until its end (a transition or a domain limit) or t_span[1]."""
     rbar, model = params.rbar, models[mode]
+    kind = kernels.STICK if mode == STICK else kernels.SLIP
+    kernel = (kind, kernels.parameters(params, omega, slip=mode * mu_k, mu_s=mu_s, mode=mode))
 
     def rhs(t, z):
         x_dd, eta_dd, tangential, _ = model(t, z)
@@ -109,7 +111,7 @@ def _segment(params, models, mode, t_span, y, *, options, frictionless, mu_s):
                 return mode * (rbar * z[3] + z[4])  # the slip velocity falls to zero
 
         events["switch"] = (switch, "")
-    return integrate(rhs, t_span, y, events=events, **options)
+    return integrate(rhs, t_span, y, events=events, kernel=kernel, **options)
 
 
 @dataclass(frozen=True)
@@ -209,8 +211,8 @@ def _hybrid(params, omega, t_span, y, mode, *, mu_s, mu_k, options, max_transiti
     elif mu_s == 0:
         mode = 1  # frictionless: the "slip" equations with zero friction
     while True:
-        run = _segment(params, models, mode, (t, t_end), y, options=options,
-                       frictionless=frictionless, mu_s=mu_s)  # fmt: skip
+        run = _segment(params, omega, models, mode, (t, t_end), y, options=options,
+                       frictionless=frictionless, mu_s=mu_s, mu_k=mu_k)  # fmt: skip
         t_stop = run.end
         segments.append((t, t_stop, run.solution, mode))
         y = np.array(run.solution(t_stop))

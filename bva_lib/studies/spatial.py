@@ -18,7 +18,7 @@ import numpy as np
 
 from ..solvers.integrate import COMPLETED, FAILED, integrate
 from ..solvers.settle import CONVERGED, settle
-from ..system import spatial, validation
+from ..system import kernels, spatial, validation
 from .response import _refined_min, frequency_response, out_of_plane_band
 
 __all__ = [
@@ -110,8 +110,9 @@ def _start(params, start, perturbation):
 def _run(params, omega, direction, y0, t0, t1, samples, rtol, atol):
     rhs = spatial.scalar_lagrange_rhs(params, omega, direction=direction)
     t_eval = np.linspace(t0, t1, samples) if samples else None
+    kernel = (kernels.SPATIAL, kernels.spatial_parameters(params, omega, direction=direction))
     outcome = integrate(rhs, (t0, t1), y0, events=_events(params, omega, direction),
-                        t_eval=t_eval, rtol=rtol, atol=atol)  # fmt: skip
+                        t_eval=t_eval, rtol=rtol, atol=atol, kernel=kernel)  # fmt: skip
     return outcome
 
 
@@ -732,8 +733,6 @@ def out_of_plane_growth(params, omega, *, periods=80, size=1e-7):
     -------
     GrowthCheck
     """
-    from scipy.integrate import solve_ivp
-
     omega = validation.real("omega", omega, low=0.0, low_open=True, unit="rad/s")
     periods = validation.count("periods", periods, 4)
     size = validation.real("size", size, low=0.0, low_open=True, unit="rad")
@@ -745,10 +744,11 @@ def out_of_plane_growth(params, omega, *, periods=80, size=1e-7):
     state[3] = size
     period = 2 * math.pi / omega
     rhs = spatial.scalar_lagrange_rhs(params, omega)
+    kernel = (kernels.SPATIAL, kernels.spatial_parameters(params, omega))
     factors = []
     for k in range(periods):
-        run = solve_ivp(rhs, (k * period, (k + 1) * period), state, method="DOP853",
-                        rtol=1e-11, atol=1e-15 * size / 1e-7)  # fmt: skip
+        run = integrate(rhs, (k * period, (k + 1) * period), state, rtol=1e-11,
+                        atol=1e-15 * size / 1e-7, kernel=kernel)  # fmt: skip
         state = run.y[:, -1].copy()
         norm = float(np.linalg.norm(state[out] * weights))
         factors.append(norm / size)
@@ -763,8 +763,8 @@ def out_of_plane_growth(params, omega, *, periods=80, size=1e-7):
         for sign in (1.0, -1.0):
             pushed = start.copy()
             pushed[i] += sign * steps[i]
-            run = solve_ivp(rhs, (0.0, period), pushed, method="DOP853", rtol=1e-12,
-                            atol=1e-14)  # fmt: skip
+            run = integrate(rhs, (0.0, period), pushed, rtol=1e-12, atol=1e-14,
+                            kernel=kernel)  # fmt: skip
             ends.append(run.y[moving, -1])
         columns.append((ends[0] - ends[1]) / (2 * steps[i]))
     finite_difference = float(np.max(np.abs(np.linalg.eigvals(np.array(columns).T))))

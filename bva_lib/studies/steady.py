@@ -22,7 +22,7 @@ from scipy.optimize import minimize_scalar
 from ..faces.progress import progress as progress_bar
 from ..solvers.integrate import COMPLETED, FAILED, integrate
 from ..solvers.settle import CONVERGED, NOT_CONVERGED, settle
-from ..system import validation
+from ..system import kernels, validation
 from ..system.contact import required_friction
 from ..system.model import accelerations, contact_forces, scalar_rhs
 
@@ -179,10 +179,11 @@ def _derived(params, omega, t, y):
     return x_ddot, eta_ddot, np.atleast_1d(mu), normal, tangential
 
 
-def _integrate(params, omega, t_span, y0, rtol, atol, method, t_eval=None):
+def _integrate(params, omega, t_span, y0, rtol, atol, method, t_eval=None, compiled=True):
     rhs, events = _rolling_integration(params, omega)
+    kernel = (kernels.ROLLING, kernels.parameters(params, omega)) if compiled else None
     run = integrate(rhs, t_span, y0, events=events, rtol=rtol, atol=atol, method=method,
-                    t_eval=t_eval)  # fmt: skip
+                    t_eval=t_eval, kernel=kernel)  # fmt: skip
     if run.status == FAILED:
         return run, SOLVER_FAILED
     return run, run.status
@@ -387,6 +388,7 @@ def steady_state(
     atol=1e-12,
     method="DOP853",
     samples=1024,
+    compiled=True,
 ):
     """The periodic steady state the system settles into from ``y0`` (default: rest).
 
@@ -414,6 +416,11 @@ def steady_state(
         :func:`scipy.integrate.solve_ivp` method.
     samples : int
         Samples over the recorded period (extremes are refined between samples).
+    compiled : bool
+        With ``method="DOP853"``, run the compiled integrator of the model's kernel
+        (:mod:`bva_lib.solvers.dop853`, the default); False runs
+        :func:`scipy.integrate.solve_ivp` itself, the same algorithm about a hundred
+        times slower (the baseline of the benchmarks).
 
     Returns
     -------
@@ -437,7 +444,7 @@ def steady_state(
     def advance(y, first, n):
         boundaries = period * (first + np.arange(n + 1))
         run, status = _integrate(params, omega, boundaries[[0, -1]], y, rtol, atol, method,
-                                 boundaries)  # fmt: skip
+                                 boundaries, compiled)  # fmt: skip
         if status != COMPLETED:
             return status, run.message, run.end, None, None, y
         scale = np.ptp(run.solution(np.linspace(*boundaries[[0, -1]], 64 * n)), axis=1)
@@ -450,7 +457,8 @@ def steady_state(
     periods, y = settled.periods, settled.state
     t0 = periods * period
     t = t0 + np.linspace(0.0, period, samples + 1)
-    run, status = _integrate(params, omega, (t0, t0 + period), y, rtol, atol, method)
+    run, status = _integrate(params, omega, (t0, t0 + period), y, rtol, atol, method,
+                             compiled=compiled)  # fmt: skip
     if status != COMPLETED:
         return _no_numbers(omega, period, periods, status, run.message, run.end)
     state = run.solution(t)

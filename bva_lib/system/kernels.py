@@ -1,0 +1,270 @@
+"""The model's equations as compiled scalar kernels, for the compiled integrator.
+
+The same equations as :func:`bva_lib.system.model.scalar_rhs` (and so as
+:func:`~bva_lib.system.model.free_equations`), written once more in the form Numba
+compiles: plain functions of a time, a state array and a parameter array that write
+their results into an output array. :mod:`bva_lib.solvers.dop853` integrates them; a
+test checks every kernel against the vectorised definition at random states.
+
+Three models, chosen by an integer ``kind``:
+
+- ``ROLLING``: the paper's rolling model, state ``(x, x_dot, eta, eta_dot)``;
+- ``STICK``: rolling with the ball's spin speed u = r phi_dot as a fifth state
+  (u' = T / 0.4), for the stick phases of the sliding model;
+- ``SLIP``: slipping with T = -s mu_k N, the same five states;
+- ``SPATIAL``: the ball anywhere on the sphere (:mod:`bva_lib.system.spatial`,
+  :func:`~bva_lib.system.spatial.scalar_lagrange_rhs`), state ``(x, y, eta, psi, x',
+  y', eta', psi')``, its events the rim ``cos eta cos psi`` and the normal force per
+  ball weight.
+
+Their events (functions positive inside the domain that fall through zero at its
+limit), in this order: the cavity's equator ``pi/2 - |eta|``, the normal force per ball
+mass ``N`` (detachment) and, for the sliding model's stick and slip phases, the end of
+the phase (``mu_s N - |T|`` while sticking, ``s (rbar eta' + u)`` while slipping).
+
+The parameter array is made by :func:`parameters` (:func:`spatial_parameters`).
+
+For the harmonic balance, :func:`rolling_residual` gives the residual r = M q'' - f of
+the rolling model and its partial derivatives at many phases in one compiled call
+(:func:`bva_lib.system.model.residual` and
+:func:`~bva_lib.system.model.residual_partials`, the same formulas).
+"""
+
+import math
+
+import numba
+import numpy as np
+
+from .model import SPIN_INERTIA
+
+__all__ = ["ROLLING", "STICK", "SLIP", "SPATIAL", "parameters", "spatial_parameters",
+           "derivatives", "event_values", "rolling_residual"]  # fmt: skip
+
+ROLLING, STICK, SLIP, SPATIAL = 0, 1, 2, 3
+
+# positions in the parameter array
+_A11, _RBAR, _NU_RBAR, _W0_SQ, _TWO_NX, _TWO_NETA_RBAR, _G, _F0, _OMEGA = range(9)
+_SPIN, _SLIP, _MU_S, _MODE = range(9, 13)
+
+
+def parameters(params, omega, *, slip=0.0, mu_s=0.0, mode=0.0):
+    """The parameter array of the kernels.
+
+    Parameters
+    ----------
+    params : Params
+    omega : float
+        Forcing frequency, rad/s.
+    slip : float
+        ``s mu_k`` of ``SLIP`` (s the sign of the slip velocity).
+    mu_s : float
+        Static friction coefficient, for the end of a stick phase.
+    mode : float
+        +1 or -1, the slip direction, for the end of a slip phase.
+
+    Returns
+    -------
+    ndarray, shape (13,)
+    """
+    p = params
+    return np.array([1 + p.nu, p.rbar, p.nu * p.rbar, p.omega0**2, 2 * p.n_x,
+                     2 * p.n_eta * p.rbar, p.g, p.f0, omega, SPIN_INERTIA * p.rbar,
+                     slip, mu_s, mode], dtype=float)  # fmt: skip
+
+
+def spatial_parameters(params, omega, *, direction=0.0, spin=0.0):
+    """The parameter array of ``SPATIAL``.
+
+    Parameters
+    ----------
+    params : Params
+        With ``omega0_y`` for a carrier that moves along y.
+    omega : float
+        Forcing frequency, rad/s.
+    direction : float
+        The force's direction, rad from the x-axis.
+    spin : float
+        The ball's spin about the normal, as in
+        :func:`~bva_lib.system.spatial.scalar_lagrange_rhs`.
+
+    Returns
+    -------
+    ndarray, shape (14,)
+    """
+    from .spatial import carrier_moves_in_y, force_direction
+
+    p = params
+    cos_a, sin_a = force_direction(direction)
+    moving = carrier_moves_in_y(p)
+    return np.array([cos_a, sin_a, 1.0 if moving else 0.0, p.omega0**2,
+                     p.omega0_y**2 if moving else 0.0, p.n_x, p.n_y if moving else 0.0,
+                     p.nu, p.rbar, p.g, p.n_eta, p.f0, omega, spin], dtype=float)  # fmt: skip
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _ball_row(uj, ue, up, rest, b_x, b_y, moving, rbar, share, nu):
+    c_e = 1.4 * rbar * (uj[0] * ue[0] + uj[1] * ue[1] + uj[2] * ue[2]) - share * uj[0] * ue[0]
+    c_p = 1.4 * rbar * (uj[0] * up[0] + uj[1] * up[1] + uj[2] * up[2]) - share * uj[0] * up[0]
+    right = -(uj[0] * rest[0] + uj[1] * rest[1] + uj[2] * rest[2]) - uj[0] * b_x / (1 + nu)
+    if moving:
+        c_e -= share * uj[1] * ue[1]
+        c_p -= share * uj[1] * up[1]
+        right -= uj[1] * b_y / (1 + nu)
+    return c_e, c_p, right
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _spatial(p, t, state, out):
+    """scalar_lagrange_rhs of :mod:`bva_lib.system.spatial`, the same operations."""
+    cos_a, sin_a, moving = p[0], p[1], p[2] != 0.0
+    w_x2, w_y2, n_x, n_y, nu, rbar, g, n_eta, f0, omega, spin = (
+        p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13])  # fmt: skip
+    share = nu * rbar / (1 + nu)
+    x, y, eta, psi = state[0], state[1], state[2], state[3]
+    xd, yd, etad, psid = state[4], state[5], state[6], state[7]
+    se, ce, sp, cp = math.sin(eta), math.cos(eta), math.sin(psi), math.cos(psi)
+    u = (-se * cp, sp, -ce * cp)
+    ue = (-ce * cp, 0.0, se * cp)
+    up = (se * sp, cp, ce * sp)
+    e2, ep, p2 = etad * etad, 2 * etad * psid, psid * psid
+    vel = (se * cp * e2 + ce * sp * ep + se * cp * p2, -sp * p2,
+           ce * cp * e2 - se * sp * ep + ce * cp * p2)  # fmt: skip
+    ud = (ue[0] * etad + up[0] * psid, up[1] * psid, ue[2] * etad + up[2] * psid)
+    push = f0 * math.sin(omega * t)
+    b_x = push * cos_a - 2 * n_x * xd - w_x2 * x - nu * rbar * vel[0]
+    b_y = (push * sin_a - 2 * n_y * yd - w_y2 * y - nu * rbar * vel[1]) if moving else 0.0
+    gx = 0.4 * spin * (u[1] * ud[2] - u[2] * ud[1])
+    gy = 0.4 * spin * (u[2] * ud[0] - u[0] * ud[2])
+    gz = 0.4 * spin * (u[0] * ud[1] - u[1] * ud[0])
+    rest = (1.4 * rbar * vel[0] + gx + 2 * n_eta * rbar * ud[0],
+            1.4 * rbar * vel[1] + gy + 2 * n_eta * rbar * ud[1],
+            1.4 * rbar * vel[2] + gz + 2 * n_eta * rbar * ud[2] + g)  # fmt: skip
+    a11, a12, r1 = _ball_row(ue, ue, up, rest, b_x, b_y, moving, rbar, share, nu)
+    a21, a22, r2 = _ball_row(up, ue, up, rest, b_x, b_y, moving, rbar, share, nu)
+    det = a11 * a22 - a12 * a21
+    etadd = (r1 * a22 - a12 * r2) / det
+    psidd = (a11 * r2 - a21 * r1) / det
+    out[0], out[1], out[2], out[3] = xd, yd if moving else 0.0, etad, psid
+    out[4] = (b_x - nu * rbar * (ue[0] * etadd + up[0] * psidd)) / (1 + nu)
+    out[5] = (b_y - nu * rbar * (ue[1] * etadd + up[1] * psidd)) / (1 + nu) if moving else 0.0
+    out[6], out[7] = etadd, psidd
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _accelerations(kind, p, t, y):
+    """(x'', eta'', T, N): accelerations and contact forces per ball mass, m/s^2."""
+    eta, etad = y[2], y[3]
+    s, c = math.sin(eta), math.cos(eta)
+    a11, rbar, nu_rbar = p[_A11], p[_RBAR], p[_NU_RBAR]
+    b_x = (p[_F0] * math.sin(p[_OMEGA] * t) - p[_TWO_NX] * y[1] - p[_W0_SQ] * y[0]
+           - nu_rbar * s * etad * etad)  # fmt: skip
+    a12 = -nu_rbar * c
+    if kind == SLIP:
+        sm = p[_SLIP]
+        n0 = p[_G] * c + rbar * etad * etad
+        b_eta = -p[_G] * s - p[_TWO_NETA_RBAR] * etad - sm * n0
+        a21 = -c + sm * s
+        det = a11 * rbar - a12 * a21
+        x_dd = (b_x * rbar - a12 * b_eta) / det
+        eta_dd = (a11 * b_eta - a21 * b_x) / det
+        normal = n0 + x_dd * s
+        return x_dd, eta_dd, -sm * normal, normal
+    spin = p[_SPIN]
+    b_eta = -p[_G] * s - p[_TWO_NETA_RBAR] * etad
+    a22 = rbar + spin
+    det = a11 * a22 + a12 * c
+    x_dd = (b_x * a22 - a12 * b_eta) / det
+    eta_dd = (a11 * b_eta + c * b_x) / det
+    return x_dd, eta_dd, -spin * eta_dd, p[_G] * c + x_dd * s + rbar * etad * etad
+
+
+@numba.njit(cache=True, error_model="numpy")
+def derivatives(kind, p, t, y, out):
+    """dy/dt of the model ``kind`` at (t, y), written into ``out``."""
+    if kind == SPATIAL:
+        _spatial(p, t, y, out)
+        return
+    x_dd, eta_dd, tangential, _ = _accelerations(kind, p, t, y)
+    out[0] = y[1]
+    out[1] = x_dd
+    out[2] = y[3]
+    out[3] = eta_dd
+    if kind != ROLLING:
+        out[4] = tangential / SPIN_INERTIA
+
+
+@numba.njit(cache=True, error_model="numpy")
+def event_values(kind, p, t, y, out):
+    """The event functions of the model ``kind`` at (t, y), written into ``out``.
+
+    ``out`` has 2 entries (equator, detachment) or 3 (and the end of the phase);
+    for ``SPATIAL`` 2: the rim and the normal force per ball weight.
+    """
+    if kind == SPATIAL:
+        acc = np.empty(8)
+        _spatial(p, t, y, acc)
+        se, ce, sp, cp = math.sin(y[2]), math.cos(y[2]), math.sin(y[3]), math.cos(y[3])
+        speed2 = (cp * y[6]) ** 2 + y[7] ** 2
+        out[0] = ce * cp
+        out[1] = (se * cp * acc[4] - sp * acc[5] + p[9] * ce * cp + p[8] * speed2) / p[9]
+        return
+    _, _, tangential, normal = _accelerations(kind, p, t, y)
+    out[0] = math.pi / 2 - abs(y[2])
+    out[1] = normal
+    if out.size > 2:
+        if kind == SLIP:
+            out[2] = p[_MODE] * (p[_RBAR] * y[3] + y[4])
+        else:
+            out[2] = p[_MU_S] * normal - abs(tangential)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rolling_residual(p, phase, x, eta, xd, etad, xdd, etadd, with_partials, r, dq, dqd, dqdd):
+    a11, rbar, nu_rbar, w0_sq = p[_A11], p[_RBAR], p[_NU_RBAR], p[_W0_SQ]
+    two_nx, two_neta_rbar, g, f0, spin = p[_TWO_NX], p[_TWO_NETA_RBAR], p[_G], p[_F0], p[_SPIN]
+    for i in range(phase.size):
+        s, c = math.sin(eta[i]), math.cos(eta[i])
+        force_x = (-two_nx * xd[i] - w0_sq * x[i] - nu_rbar * s * etad[i] ** 2
+                   + f0 * math.sin(p[_OMEGA] * phase[i]))  # fmt: skip
+        force_eta = -g * s - two_neta_rbar * etad[i]
+        r[i, 0] = a11 * xdd[i] + (-nu_rbar * c) * etadd[i] - force_x
+        r[i, 1] = -c * xdd[i] + (rbar + spin) * etadd[i] - force_eta
+        if with_partials:
+            dq[i, 0, 0], dq[i, 1, 0] = w0_sq, 0.0
+            dq[i, 0, 1] = nu_rbar * s * etadd[i] + nu_rbar * c * etad[i] ** 2
+            dq[i, 1, 1] = s * xdd[i] + g * c
+            dqd[i, 0, 0], dqd[i, 1, 0] = two_nx, 0.0
+            dqd[i, 0, 1], dqd[i, 1, 1] = 2 * nu_rbar * s * etad[i], two_neta_rbar
+            dqdd[i, 0, 0], dqdd[i, 0, 1] = a11, -nu_rbar * c
+            dqdd[i, 1, 0], dqdd[i, 1, 1] = -c, rbar + spin
+
+
+def rolling_residual(p, phase, q, qd, qdd, partials=False):
+    """Residual r = M(q) q'' - f of the rolling model at many phases, and its partials.
+
+    Parameters
+    ----------
+    p : ndarray
+        From :func:`parameters` (its ``omega`` multiplies ``phase`` in the force).
+    phase : ndarray
+        Times or phases, broadcast against the coordinates.
+    q, qd, qdd : sequence of two ndarray
+        ``(x, eta)``, their rates and accelerations, of one shape.
+    partials : bool
+        Also return dr/dq, dr/dq' and dr/dq'' (the mass matrix).
+
+    Returns
+    -------
+    r : ndarray, shape (..., 2)
+    dr_dq, dr_dqd, dr_dqdd : ndarray, shape (..., 2, 2), only with ``partials``
+    """
+    arrays = np.broadcast_arrays(phase, q[0], q[1], qd[0], qd[1], qdd[0], qdd[1])
+    shape = arrays[0].shape
+    flat = [np.array(a, dtype=float).reshape(-1) for a in arrays]  # contiguous copies
+    n = flat[0].size
+    r = np.empty((n, 2))
+    blocks = [np.empty((n, 2, 2)) for _ in range(3)] if partials else [np.empty((0, 2, 2))] * 3
+    _rolling_residual(np.asarray(p, dtype=float), *flat, partials, r, *blocks)
+    if not partials:
+        return r.reshape(shape + (2,))
+    return (r.reshape(shape + (2,)), *(b.reshape(shape + (2, 2)) for b in blocks))

@@ -1,0 +1,202 @@
+"""The compiled route of the time integration against its definitions.
+
+The kernels (bva_lib.system.kernels) must give the accelerations, contact forces and
+event functions of the vectorised definition (bva_lib.system.model.free_equations, the
+spatial model's Lagrange accelerations) at random states; the compiled DOP853
+(bva_lib.solvers.dop853) must take SciPy's steps and stop at SciPy's event times, and
+every study that uses it must give the numbers of the same study on solve_ivp.
+"""
+
+import math
+import unittest.mock
+
+import numpy as np
+import pytest
+from reference import OTHER
+from scipy.integrate import solve_ivp
+from test_definition import definition, random_states
+
+import bva_lib
+from bva_lib import PAPER
+from bva_lib.solvers import dop853
+from bva_lib.solvers import integrate as integrate_module
+from bva_lib.studies import sliding
+from bva_lib.studies import spatial as spatial_study
+from bva_lib.system import kernels, model, spatial
+
+MAST = bva_lib.system_from({"omega0_y": 1.1 * PAPER.omega0, "n_y": 0.02}, base=PAPER)
+
+
+def kernel_call(function, kind, p, t, y, size):
+    out = np.empty(size)
+    function(kind, p, t, np.asarray(y, dtype=float), out)
+    return out
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER])
+@pytest.mark.parametrize("friction", [None, 0.3, -0.3, 0.0])
+def test_the_kernels_are_the_definition(params, friction):
+    t, y, omega = random_states(30, seed=11)
+    expected = definition(params, t, y, omega, friction=friction)
+    for k in range(len(t)):
+        q, qd = (y[0, k], y[2, k]), (y[1, k], y[3, k])
+        n0, n1 = model.normal_coefficients(params, q, qd)
+        normal = n0 + n1[0] * expected[0][k] + n1[1] * expected[1][k]
+        if friction is None:
+            p = kernels.parameters(params, omega[k], mu_s=0.35)
+            rolling = kernel_call(kernels.derivatives, kernels.ROLLING, p, t[k], y[:, k], 4)
+            rates = [y[1, k], expected[0][k], y[3, k], expected[1][k]]
+            np.testing.assert_allclose(rolling, rates, rtol=1e-12, atol=1e-12)
+            stick = kernel_call(kernels.derivatives, kernels.STICK, p, t[k],
+                                [*y[:, k], 0.1], 5)  # fmt: skip
+            tangential = -model.SPIN_INERTIA * params.rbar * expected[1][k]
+            assert stick[4] == pytest.approx(tangential / 0.4, rel=1e-12, abs=1e-12)
+            events = kernel_call(kernels.event_values, kernels.STICK, p, t[k],
+                                 [*y[:, k], 0.1], 3)  # fmt: skip
+            np.testing.assert_allclose(events, [math.pi / 2 - abs(y[2, k]), normal,
+                                                0.35 * normal - abs(tangential)],
+                                       rtol=1e-12, atol=1e-12)  # fmt: skip
+        else:
+            mode = 1.0 if friction >= 0 else -1.0
+            p = kernels.parameters(params, omega[k], slip=friction, mode=mode)
+            state = [*y[:, k], 0.2]
+            slip = kernel_call(kernels.derivatives, kernels.SLIP, p, t[k], state, 5)
+            rates = [y[1, k], expected[0][k], y[3, k], expected[1][k]]
+            np.testing.assert_allclose(slip[:4], rates, rtol=1e-12, atol=1e-12)
+            assert slip[4] == pytest.approx(-friction * normal / 0.4, rel=1e-12, abs=1e-12)
+            events = kernel_call(kernels.event_values, kernels.SLIP, p, t[k], state, 3)
+            np.testing.assert_allclose(events, [math.pi / 2 - abs(y[2, k]), normal,
+                                                mode * (params.rbar * y[3, k] + 0.2)],
+                                       rtol=1e-12, atol=1e-12)  # fmt: skip
+
+
+@pytest.mark.parametrize("params", [PAPER, MAST], ids=["fixed-in-y", "mast"])
+def test_the_spatial_kernel_is_the_lagrange_route(params):
+    rng = np.random.default_rng(12)
+    for _ in range(20):
+        t, omega, direction = rng.uniform(0, 20), rng.uniform(0.5, 2.5), rng.uniform(-1, 1)
+        state = np.concatenate([rng.uniform(-1, 1, 2), rng.uniform(-1.2, 1.2, 2),
+                                rng.uniform(-1.5, 1.5, 4)])  # fmt: skip
+        if not spatial.carrier_moves_in_y(params):
+            state[[1, 5]] = 0.0
+        p = kernels.spatial_parameters(params, omega, direction=direction)
+        rates = kernel_call(kernels.derivatives, kernels.SPATIAL, p, t, state, 8)
+        acc = spatial.lagrange_accelerations(params, t, state[:4], state[4:], omega,
+                                             direction=direction)  # fmt: skip
+        if not spatial.carrier_moves_in_y(params):
+            acc = [acc[0], 0.0, acc[2], acc[3]]
+        np.testing.assert_allclose(rates[4:], acc, rtol=1e-11, atol=1e-11)
+        normal = spatial.contact_force(params, t, state, omega, direction=direction)[0]
+        events = kernel_call(kernels.event_values, kernels.SPATIAL, p, t, state, 2)
+        assert events[0] == pytest.approx(math.cos(state[2]) * math.cos(state[3]), abs=1e-15)
+        assert events[1] == pytest.approx(float(normal), rel=1e-10, abs=1e-10)
+
+
+def scipy_run(params, omega, t_span, y0, t_eval):
+    rhs = model.scalar_rhs(params, omega)
+
+    def fun(t, y):
+        a = rhs(t, y)
+        return [y[1], a[0], y[3], a[1]]
+
+    def equator(t, y):
+        return math.pi / 2 - abs(y[2])
+
+    def detached(t, y):
+        return rhs(t, y)[3]
+
+    for event in (equator, detached):
+        event.terminal, event.direction = True, -1
+    return solve_ivp(fun, t_span, y0, method="DOP853", rtol=1e-10, atol=1e-12,
+                     events=[equator, detached], dense_output=True, t_eval=t_eval)  # fmt: skip
+
+
+@pytest.mark.parametrize(("force_g", "omega"), [(0.05, 1.3), (0.2, 1.3), (0.08, 0.9)])
+def test_the_compiled_dop853_takes_scipy_s_steps_and_stops_at_its_events(force_g, omega):
+    params = bva_lib.system_from({"f0_g": force_g}, base=PAPER)
+    period = 2 * math.pi / omega
+    t_eval = period * np.arange(31)
+    expected = scipy_run(params, omega, (0, t_eval[-1]), np.zeros(4), t_eval)
+    code, which, t_end, ts, y_eval, solution = dop853.run(
+        kernels.ROLLING, kernels.parameters(params, omega), 2, (0, t_eval[-1]), np.zeros(4),
+        rtol=1e-10, atol=1e-12, t_eval=t_eval)  # fmt: skip
+    # the same steps: their sizes differ by rounding in the error estimate (a difference of
+    # K's stages), which the step control turns into relative changes of about 1e-8
+    assert len(ts) == len(expected.sol.ts)
+    np.testing.assert_allclose(ts, expected.sol.ts, rtol=1e-6)
+    np.testing.assert_allclose(y_eval.T, expected.y, rtol=1e-9, atol=1e-11)
+    dense = np.linspace(0, ts[-1], 1001)
+    np.testing.assert_allclose(solution(dense), expected.sol(dense), rtol=1e-9, atol=1e-11)
+    if expected.status == 1:  # an event: the same one at the same time
+        assert code == dop853.EVENT_CODE
+        times = [e[0] if len(e) else np.inf for e in expected.t_events]
+        assert which == int(np.argmin(times))
+        assert t_end == pytest.approx(min(times), rel=1e-12)
+    else:
+        assert code == dop853.COMPLETED_CODE
+    assert force_g != 0.2 or code == dop853.EVENT_CODE  # the large force detaches the ball
+
+
+def test_a_step_below_the_spacing_of_numbers_is_a_failure():
+    # at t = 1e20 s the smallest step SciPy allows (ten spacings of the numbers, 163840 s)
+    # exceeds the whole span: the integrator must give up and say so
+    span = (1e20, 1e20 + 131072.0)
+    code, *_ = dop853.run(kernels.ROLLING, kernels.parameters(PAPER, 1.3), 0, span,
+                          np.zeros(4), rtol=1e-10, atol=1e-12)  # fmt: skip
+    assert code == dop853.FAILED_CODE
+    run = integrate_module.integrate(None, span, np.zeros(4), events={}, kernel=(
+        kernels.ROLLING, kernels.parameters(PAPER, 1.3)))  # fmt: skip
+    assert run.status == integrate_module.FAILED and "failed" in run.message
+
+
+def without_kernel(*args, kernel=None, **options):
+    return integrate_module.integrate(*args, **options)
+
+
+@pytest.mark.parametrize("omega", [1.1, 1.3])
+def test_the_steady_state_is_solve_ivp_s(omega):
+    fast = bva_lib.steady_state(PAPER, omega)
+    slow = bva_lib.steady_state(PAPER, omega, compiled=False)
+    assert (fast.status, fast.periods) == (slow.status, slow.periods)
+    for name in ("x_amplitude", "eta_amplitude", "mu_max", "normal_min"):
+        assert getattr(fast, name) == pytest.approx(getattr(slow, name), rel=1e-10)
+
+
+def test_the_sliding_steady_state_is_solve_ivp_s():
+    fast = sliding.steady_state_sliding(PAPER, 1.3, 0.2, 0.16)
+    with unittest.mock.patch.object(sliding, "integrate", without_kernel):
+        slow = sliding.steady_state_sliding(PAPER, 1.3, 0.2, 0.16)
+    assert (fast.status, fast.periods) == (slow.status, slow.periods)
+    assert fast.x_amplitude == pytest.approx(slow.x_amplitude, rel=1e-10)
+    assert fast.x_amplitude > 0
+
+
+def test_the_spatial_steady_state_is_solve_ivp_s():
+    fast = spatial_study.steady_state_spatial(MAST, 1.25)
+    with unittest.mock.patch.object(spatial_study, "integrate", without_kernel):
+        slow = spatial_study.steady_state_spatial(MAST, 1.25)
+    assert (fast.status, fast.periods) == (slow.status, slow.periods)
+    for name in ("x_amplitude", "psi_amplitude", "eta_amplitude"):
+        assert getattr(fast, name) == pytest.approx(getattr(slow, name), rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER])
+def test_the_harmonic_balance_kernel_is_the_residual_and_its_partials(params):
+    t, y, omega = random_states(40, seed=13)
+    qdd = np.random.default_rng(14).uniform(-3, 3, (2, 40))
+    q, qd = (y[0], y[2]), (y[1], y[3])
+    p = kernels.parameters(params, 1.0)
+    phase = omega * t
+    r, *blocks = kernels.rolling_residual(p, phase, q, qd, qdd, partials=True)
+    np.testing.assert_allclose(r, model.residual(params, phase, q, qd, qdd, 1.0),
+                               rtol=1e-13, atol=1e-13)  # fmt: skip
+    expected = model.residual_partials(params, phase, q, qd, qdd, 1.0)
+    for got, want in zip(blocks, expected, strict=True):
+        np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13)
+    # a stack of orbits at shared phases, as the harmonic balance calls it
+    coordinates = (np.reshape(v, (2, 4, 10)) for v in (y[[0, 2]], y[[1, 3]], qdd))
+    stacked = kernels.rolling_residual(p, phase[:10], *coordinates)
+    assert stacked.shape == (4, 10, 2)
+    np.testing.assert_allclose(stacked[1], model.residual(
+        params, phase[:10], y[[0, 2], 10:20], y[[1, 3], 10:20], qdd[:, 10:20], 1.0), rtol=1e-13,
+        atol=1e-13)  # fmt: skip
