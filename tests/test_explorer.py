@@ -40,6 +40,19 @@ def test_starts_at_the_papers_system(explorer):
     assert explorer.nonlinear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_a_kept_figure_draws_what_a_new_one_draws():
+    # the views keep their figures from move to move: after a move that drew markers and
+    # bands of its own and set other limits, going back must draw a new explorer's images
+    fresh, moved = Explorer(), Explorer()
+    force = moved.sliders["f0"]
+    force.value = force.max  # the ball leaves the model's domain: markers, other limits
+    moved.sliders["n_eta"].value = moved.sliders["n_eta"].value * 0.5
+    assert moved.linear_image.value != fresh.linear_image.value
+    moved.reset()
+    assert moved.linear_image.value == fresh.linear_image.value
+    assert moved.nonlinear_image.value == fresh.nonlinear_image.value
+
+
 @pytest.mark.slow
 def test_moving_a_slider_updates_figure_and_numbers(explorer):
     explorer.reset()

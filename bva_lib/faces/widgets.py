@@ -174,9 +174,58 @@ def readout_format(name, start):
 
 
 def _png(figure):
+    # the fastest zlib level: the image is drawn for a screen, not stored
     buffer = io.BytesIO()
-    FigureCanvasAgg(figure).print_png(buffer)
+    FigureCanvasAgg(figure).print_png(buffer, pil_kwargs={"compress_level": 1})
     return buffer.getvalue()
+
+
+class _View:
+    """A figure kept from one slider move to the next: its lines get new data, and the
+    artists that come and go (bands, markers) are removed before each redraw. Drawing a
+    kept figure takes a third less time than building one."""
+
+    def __init__(self, nrows, height):
+        self.figure, self.axes = _figure(nrows, height)
+        self.lines = {}
+        self._passing = []
+
+    def line(self, ax, key, x, y, *args, **style):
+        """The line ``key`` on ``ax`` with data (x, y), drawn once and updated after."""
+        if key not in self.lines:
+            (self.lines[key],) = ax.plot(x, y, *args, **style)
+        else:
+            self.lines[key].set_data(x, y)
+            self.lines[key].set_label(style.get("label"))
+            self.lines[key].set_visible(True)
+        return self.lines[key]
+
+    def hide(self, key):
+        """Leave the line ``key`` out of this drawing (and out of its legend)."""
+        if key in self.lines:
+            self.lines[key].set_visible(False)
+            self.lines[key].set_label("_hidden")
+
+    def passing(self, artist):
+        """An artist for this drawing only."""
+        self._passing.append(artist)
+        return artist
+
+    def start(self):
+        """Remove the artists of the previous drawing."""
+        for artist in self._passing:
+            artist.remove()
+        self._passing.clear()
+
+    def rescale(self):
+        """Limits from the data drawn now (before a caller sets its own)."""
+        for ax in self.axes:
+            ax.autoscale(enable=True)  # set_xlim and set_ylim of the last drawing turned it off
+            ax.relim(visible_only=True)
+            ax.autoscale_view()
+
+    def png(self):
+        return _png(self.figure)
 
 
 def _message_png(text):
@@ -305,6 +354,7 @@ class Explorer:
         self.start = params
         self.results, self.timings = {}, {}
         self._holding = False
+        self._linear_view, self._nonlinear_view = _View(1, 3.6), _View(2, 5.2)
         self.sliders = {}
         for name in SLIDERS:
             low, high, step = slider_range(name, getattr(params, name), params)
@@ -476,27 +526,26 @@ class Explorer:
             reduction=bare_top / top if top > 0 else math.nan,
             omega_abs=params.omega_abs,
         )
-        figure, (ax,) = _figure()
-        ax.plot(
-            omega, linear_amplitude(params, omega), color=COLORS["absorber"], label="with absorber"
-        )
-        ax.plot(
-            omega,
-            linear_amplitude(bare, omega),
-            color=COLORS["bare"],
-            linestyle="--",
-            label="without absorber (ν = 0)",
-        )
+        view = self._linear_view
+        view.start()
+        (ax,) = view.axes
+        view.line(ax, "absorber", omega, linear_amplitude(params, omega),
+                  color=COLORS["absorber"], label="with absorber")  # fmt: skip
+        view.line(ax, "bare", omega, linear_amplitude(bare, omega), color=COLORS["bare"],
+                  linestyle="--", label="without absorber (ν = 0)")  # fmt: skip
         if math.isfinite(top) and top > 0:
-            ax.plot([top_omega], [top], "o", color=COLORS["absorber"],
-                    label=f"largest maximum {top:.4g} m")  # fmt: skip
+            view.line(ax, "top", [top_omega], [top], "o", color=COLORS["absorber"],
+                      label=f"largest maximum {top:.4g} m")  # fmt: skip
+        else:
+            view.hide("top")
         shown = top if math.isfinite(top) else np.max(linear_amplitude(params, omega))
+        view.rescale()
         ax.set_ylim(0, 1.25 * max(shown, min(bare_top, 4 * shown)) or 1.0)
         ax.set_xlabel("forcing frequency ω (rad/s)")
         ax.set_ylabel("carrier amplitude A (m)")
         ax.set_title("Linear AFC (the paper's Figs. 4 and 5)")
         ax.legend(loc="upper right", fontsize=9)
-        self.linear_image.value = _png(figure)
+        self.linear_image.value = view.png()
         self.timings["linear"] = time.perf_counter() - started
         self._show_summary()
 
@@ -552,30 +601,21 @@ class Explorer:
             nonlinear_notes=notes,
             off_plane=plane.text,
         )
-        figure, (ax_x, ax_mu) = _figure(2, 5.2)
+        view = self._nonlinear_view
+        view.start()
+        ax_x, ax_mu = view.axes
         dense = _linear_grid(params, (omega[0], omega[-1]), self.n_linear)
-        ax_x.plot(
-            dense,
-            linear_amplitude(params, dense),
-            color=COLORS["absorber"],
-            linestyle=":",
-            label="linear",
-        )
-        ax_x.plot(
-            omega,
-            x_amp,
-            "o-",
-            markersize=3,
-            color=COLORS["nonlinear"],
-            label="nonlinear steady state",
-        )
-        ax_mu.plot(
-            omega, mu, "o-", markersize=3, color=COLORS["omega2"], label="needed for pure rolling"
-        )
+        view.line(ax_x, "linear", dense, linear_amplitude(params, dense), color=COLORS["absorber"],
+                  linestyle=":", label="linear")  # fmt: skip
+        view.line(ax_x, "x", omega, x_amp, "o-", markersize=3, color=COLORS["nonlinear"],
+                  label="nonlinear steady state")  # fmt: skip
+        view.line(ax_mu, "mu", omega, mu, "o-", markersize=3, color=COLORS["omega2"],
+                  label="needed for pure rolling")  # fmt: skip
         for k, (low, high) in enumerate(plane.intervals):
+            label = None if k else "ball unstable out of its plane"
             for ax in (ax_x, ax_mu):
-                ax.axvspan(low, high, color=COLORS["bare"], alpha=0.15, lw=0,
-                           label=None if k else "ball unstable out of its plane")  # fmt: skip
+                view.passing(ax.axvspan(low, high, color=COLORS["bare"], alpha=0.15, lw=0,
+                                        label=label))  # fmt: skip
         missing = (
             (response.left_domain, "x", COLORS["bare"], "leaves the model's domain"),
             (response.solver_failed, "+", "grey", "no periodic solution found"),
@@ -583,7 +623,9 @@ class Explorer:
         for where, marker, color, label in missing:
             if where.any():
                 for ax in (ax_x, ax_mu):
-                    ax.plot(omega[where], np.zeros(where.sum()), marker, color=color, label=label)
+                    view.passing(ax.plot(omega[where], np.zeros(where.sum()), marker,
+                                         color=color, label=label)[0])  # fmt: skip
+        view.rescale()
         ax_x.set_xlim(omega[0], omega[-1])
         ax_x.set_ylabel("carrier amplitude (m)")
         ax_x.set_title(f"Nonlinear response at F̄₀ = {params.f0:.4g} m/s² (Figs. 4 and 7)")
@@ -592,7 +634,7 @@ class Explorer:
         for ax in (ax_x, ax_mu):
             ax.set_ylim(bottom=0)
             ax.legend(loc="best", fontsize=9)  # off the curves, wherever the peak lies
-        self.nonlinear_image.value = _png(figure)
+        self.nonlinear_image.value = view.png()
         self.timings["nonlinear"] = time.perf_counter() - started
         if not notes:
             self._say(f"nonlinear views computed in {self.timings['nonlinear']:.2f} s")
