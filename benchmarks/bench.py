@@ -14,7 +14,9 @@
 - the explorer's time per slider move (processor time of this process), in the linear
   view and in the nonlinear views, at the smallest and the largest force of its slider;
 - every notebook's execution (wall and processor time, kernel included), as
-  ``make book`` runs them (all cores), and their wall time in all;
+  ``make book`` runs them (all cores), and their wall time in all; the wall times are
+  also written to ``benchmarks/notebook_seconds.json``, the order (the longest first) in
+  which a build with no executed notebooks of its own starts them;
 - the HTML build of the book from those notebooks, and the built site's size;
 - ``make book PARAMS=examples/tall_tower.yaml`` (the whole book for a lightly damped tall
   tower), executed and built.
@@ -187,6 +189,9 @@ def main(argv=None):
     result["explorer_s"] = explorer_moves()
     with tempfile.TemporaryDirectory() as folder:
         result |= notebooks_and_site(folder)
+    # the order of a later build that has no executed notebooks to go by: the longest first
+    seconds = {name: round(times["wall_s"], 1) for name, times in result["chapters"].items()}
+    build_book.NOTEBOOK_SECONDS.write_text(json.dumps(seconds, indent=1) + "\n")
     if not args.skip_params:
         with tempfile.TemporaryDirectory() as folder:
             result["params_rebuild_s"] = params_rebuild(folder)

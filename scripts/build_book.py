@@ -218,11 +218,21 @@ def _output_of(process):
     return texts
 
 
+NOTEBOOK_SECONDS = ROOT / "benchmarks" / "notebook_seconds.json"
+"""Each notebook's wall time in the last ``make bench`` (written by it): the order of a
+build that has no executed notebooks of its own to go by, the longest first."""
+
+
 def _previous_seconds(out_dir, notebook):
-    """How long ``notebook`` took in the build that wrote ``out_dir`` (inf if unknown)."""
+    """How long ``notebook`` took in the build that wrote ``out_dir``, else in the last
+    ``make bench`` (:data:`NOTEBOOK_SECONDS`), s; inf if neither says."""
     try:
         metadata = json.loads((Path(out_dir) / Path(notebook).name).read_text())["metadata"]
         return float(metadata["papermill"]["duration"])
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    try:
+        return float(json.loads(NOTEBOOK_SECONDS.read_text())[Path(notebook).stem])
     except (OSError, ValueError, KeyError, TypeError):
         return math.inf
 

@@ -1,8 +1,10 @@
 """The build's cache: one computation for equal arguments and code, none read across changes."""
 
+import json
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 import pytest
 
@@ -111,3 +113,28 @@ def test_the_nonlinear_optimum_is_kept_but_not_under_a_budget_of_seconds(folder,
     assert again == first and len(searches) == 1
     nonlinear_tuning.nonlinear_optimum(bva_lib.PAPER, **options, max_seconds=60.0)
     assert len(searches) == 2  # a budget of processor seconds depends on the machine
+
+
+def _build_book():
+    scripts = str(Path(__file__).resolve().parent.parent / "scripts")
+    if scripts not in sys.path:
+        sys.path.insert(0, scripts)
+    import build_book
+
+    return build_book
+
+
+def test_a_build_without_earlier_notebooks_starts_the_longest_of_the_last_bench_first(
+    tmp_path, monkeypatch
+):
+    build_book = _build_book()
+    hint = tmp_path / "notebook_seconds.json"
+    hint.write_text(json.dumps({"01_model": 14.6, "08_nonlinear_tuning": 75.1}))
+    monkeypatch.setattr(build_book, "NOTEBOOK_SECONDS", hint)
+    empty = tmp_path / "executed"  # no earlier build here
+    assert build_book._previous_seconds(empty, Path("notebooks/08_nonlinear_tuning.ipynb")) == 75.1
+    assert build_book._previous_seconds(empty, Path("notebooks/99_new.ipynb")) == float("inf")
+    empty.mkdir()
+    (empty / "01_model.ipynb").write_text(json.dumps({"metadata": {"papermill": {
+        "duration": 3.0}}}))  # fmt: skip
+    assert build_book._previous_seconds(empty, Path("notebooks/01_model.ipynb")) == 3.0

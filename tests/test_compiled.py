@@ -117,11 +117,11 @@ def test_the_compiled_dop853_takes_scipy_s_steps_and_stops_at_its_events(force_g
     period = 2 * math.pi / omega
     t_eval = period * np.arange(31)
     expected = scipy_run(params, omega, (0, t_eval[-1]), np.zeros(4), t_eval)
-    code, which, t_end, ts, y_eval, solution = dop853.run(
+    code, which, t_end, ts, y_eval, solution, _ = dop853.run(
         kernels.ROLLING, kernels.parameters(params, omega), 2, (0, t_eval[-1]), np.zeros(4),
         rtol=1e-10, atol=1e-12, t_eval=t_eval)  # fmt: skip
     # the same steps: their sizes differ by rounding in the error estimate (a difference of
-    # K's stages), which the step control turns into relative changes of about 1e-8
+    # the stages, summed in another order), relative changes of about 1e-8
     assert len(ts) == len(expected.sol.ts)
     np.testing.assert_allclose(ts, expected.sol.ts, rtol=1e-6)
     np.testing.assert_allclose(y_eval.T, expected.y, rtol=1e-9, atol=1e-11)
@@ -137,9 +137,75 @@ def test_the_compiled_dop853_takes_scipy_s_steps_and_stops_at_its_events(force_g
     assert force_g != 0.2 or code == dop853.EVENT_CODE  # the large force detaches the ball
 
 
+def test_the_equator_event_and_the_states_at_the_steps_are_scipy_s():
+    # thrown upwards fast, the ball stays pressed on the cavity and reaches its equator
+    start = [0.0, 0.0, 1.2, 1.5]
+    expected = scipy_run(PAPER, 1.3, (0, 20.0), start, None)
+    assert expected.status == 1 and len(expected.t_events[0]) == 1  # the equator, in SciPy
+    run = dop853.run(kernels.ROLLING, kernels.parameters(PAPER, 1.3), 2, (0, 20.0), start,
+                     rtol=1e-10, atol=1e-12)  # fmt: skip
+    assert (run.code, run.which) == (dop853.EVENT_CODE, 0)
+    assert run.t_end == pytest.approx(expected.t_events[0][0], rel=1e-12)
+    assert run.states.shape == expected.y.T.shape  # a state per step, as SciPy gives
+    # the step times differ by about 1e-8 (rounding in the step control): compare the
+    # trajectory at SciPy's times, and each state with the dense output at its own time
+    np.testing.assert_allclose(run.solution(expected.t), expected.y, rtol=1e-9, atol=1e-11)
+    np.testing.assert_allclose(run.solution(run.ts), run.states.T, rtol=1e-12, atol=1e-14)
+    assert abs(run.states[-1, 2]) == pytest.approx(math.pi / 2, rel=1e-12)
+    outcome = integrate_module.integrate(None, (0, 20.0), start, events={
+        "equator": (None, "equator at {t:.6g} s"), "detached": (None, "")}, kernel=(
+        kernels.ROLLING, kernels.parameters(PAPER, 1.3)))  # fmt: skip
+    assert outcome.status == "equator" and outcome.message == f"equator at {run.t_end:.6g} s"
+    np.testing.assert_array_equal(outcome.y, run.states.T)
+
+
+def test_an_empty_span_and_a_wrong_number_of_events():
+    run = dop853.run(kernels.ROLLING, kernels.parameters(PAPER, 1.3), 2, (3.0, 3.0),
+                     [0.1, 0, 0, 0], rtol=1e-10, atol=1e-12, t_eval=[3.0])  # fmt: skip
+    assert run.code == dop853.COMPLETED_CODE and len(run.ts) == 1
+    np.testing.assert_array_equal(run.y_eval, [[0.1, 0, 0, 0]])
+    np.testing.assert_array_equal(run.solution(3.0), [0.1, 0, 0, 0])
+    with pytest.raises(ValueError, match="n_events"):
+        dop853.run(kernels.SPATIAL, kernels.spatial_parameters(PAPER, 1.3), 3, (0, 1.0),
+                   np.zeros(8), rtol=1e-8, atol=1e-10)  # fmt: skip
+    with pytest.raises(ValueError, match="kind"):
+        dop853.run(7, kernels.parameters(PAPER, 1.3), 0, (0, 1.0), np.zeros(4), rtol=1e-8,
+                   atol=1e-10)  # fmt: skip
+
+
+def test_an_event_without_a_root_over_its_step_is_a_failure_not_a_time():
+    # the root search gets a bracket without a sign change (SciPy's brentq raises there)
+    p = kernels.parameters(PAPER, 1.3)
+    flat = np.zeros((7, 4))  # a constant interpolant: the events keep their sign
+    y = np.zeros(4)
+    root = dop853._brentq(kernels.ROLLING, p, 0.0, 1.0, y, flat, 0.0, 1.0, 1, np.empty(4),
+                          np.empty(2))  # fmt: skip
+    assert math.isnan(root)
+
+
+def test_a_changed_kernel_source_removes_the_integrator_s_cached_code(tmp_path):
+    source, cache = tmp_path / "kernels.py", tmp_path / "__pycache__"
+    source.write_text("x = 1\n")
+    cache.mkdir()
+    compiled = [cache / "dop853._run-138.py311.nbi", cache / "dop853._run-138.py311.1.nbc"]
+    other = cache / "kernels.derivatives-80.py311.nbi"
+    for path in [*compiled, other]:
+        path.write_text("")
+    assert dop853.forget_stale_compilations(cache, [source])  # no record yet: removed
+    assert not any(p.exists() for p in compiled) and other.exists()
+    for path in compiled:
+        path.write_text("")
+    assert not dop853.forget_stale_compilations(cache, [source])  # the same source: kept
+    assert all(p.exists() for p in compiled)
+    source.write_text("x = 2\n")
+    assert dop853.forget_stale_compilations(cache, [source])  # changed: removed
+    assert not any(p.exists() for p in compiled) and other.exists()
+
+
 def test_a_step_below_the_spacing_of_numbers_is_a_failure():
     # at t = 1e20 s the smallest step SciPy allows (ten spacings of the numbers, 163840 s)
-    # exceeds the whole span: the integrator must give up and say so
+    # is longer than the whole span; the step is clipped to the span, which fails the
+    # smallest-step test: the integrator must give up and say so
     span = (1e20, 1e20 + 131072.0)
     code, *_ = dop853.run(kernels.ROLLING, kernels.parameters(PAPER, 1.3), 0, span,
                           np.zeros(4), rtol=1e-10, atol=1e-12)  # fmt: skip
@@ -153,26 +219,50 @@ def without_kernel(*args, kernel=None, **options):
     return integrate_module.integrate(*args, **options)
 
 
+@pytest.fixture
+def compiled_calls(monkeypatch):
+    """Counts the compiled integrations, to show a study took the compiled route."""
+    calls = []
+    original = dop853.run
+
+    def counted(*args, **options):
+        calls.append(args[0])
+        return original(*args, **options)
+
+    monkeypatch.setattr(dop853, "run", counted)
+    return calls
+
+
 @pytest.mark.parametrize("omega", [1.1, 1.3])
-def test_the_steady_state_is_solve_ivp_s(omega):
+def test_the_steady_state_is_solve_ivp_s(omega, compiled_calls):
     fast = bva_lib.steady_state(PAPER, omega)
+    assert set(compiled_calls) == {kernels.ROLLING}
     slow = bva_lib.steady_state(PAPER, omega, compiled=False)
     assert (fast.status, fast.periods) == (slow.status, slow.periods)
     for name in ("x_amplitude", "eta_amplitude", "mu_max", "normal_min"):
         assert getattr(fast, name) == pytest.approx(getattr(slow, name), rel=1e-10)
 
 
-def test_the_sliding_steady_state_is_solve_ivp_s():
+def test_the_sliding_steady_state_is_solve_ivp_s(compiled_calls):
     fast = sliding.steady_state_sliding(PAPER, 1.3, 0.2, 0.16)
+    assert set(compiled_calls) == {kernels.STICK, kernels.SLIP}  # it slides and sticks
     with unittest.mock.patch.object(sliding, "integrate", without_kernel):
         slow = sliding.steady_state_sliding(PAPER, 1.3, 0.2, 0.16)
     assert (fast.status, fast.periods) == (slow.status, slow.periods)
+    fast_run = sliding.simulate_sliding(PAPER, 1.3, 60.0, 0.2, 0.16)
+    with unittest.mock.patch.object(sliding, "integrate", without_kernel):
+        slow_run = sliding.simulate_sliding(PAPER, 1.3, 60.0, 0.2, 0.16)
+    assert [kind for _, kind in fast_run.transitions] == [k for _, k in slow_run.transitions]
+    assert len(fast_run.transitions) > 2
+    np.testing.assert_allclose([t for t, _ in fast_run.transitions],
+                               [t for t, _ in slow_run.transitions], rtol=1e-9)  # fmt: skip
     assert fast.x_amplitude == pytest.approx(slow.x_amplitude, rel=1e-10)
     assert fast.x_amplitude > 0
 
 
-def test_the_spatial_steady_state_is_solve_ivp_s():
+def test_the_spatial_steady_state_is_solve_ivp_s(compiled_calls):
     fast = spatial_study.steady_state_spatial(MAST, 1.25)
+    assert set(compiled_calls) == {kernels.SPATIAL}
     with unittest.mock.patch.object(spatial_study, "integrate", without_kernel):
         slow = spatial_study.steady_state_spatial(MAST, 1.25)
     assert (fast.status, fast.periods) == (slow.status, slow.periods)

@@ -40,14 +40,20 @@ def test_starts_at_the_papers_system(explorer):
     assert explorer.nonlinear_image.value[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_a_kept_figure_draws_what_a_new_one_draws():
     # the views keep their figures from move to move: after a move that drew markers and
-    # bands of its own and set other limits, going back must draw a new explorer's images
+    # bands of its own, hid the linear maximum and set other limits, going back must draw
+    # a new explorer's images
     fresh, moved = Explorer(), Explorer()
     force = moved.sliders["f0"]
     force.value = force.max  # the ball leaves the model's domain: markers, other limits
     moved.sliders["n_eta"].value = moved.sliders["n_eta"].value * 0.5
+    assert not moved.results["nonlinear_valid"]  # the markers were drawn
+    assert moved.nonlinear_image.value != fresh.nonlinear_image.value
     assert moved.linear_image.value != fresh.linear_image.value
+    moved.sliders["f0"].value = 0.0  # no force: no maximum to mark (the hidden line)
+    assert moved.results["peak"] == 0.0
     moved.reset()
     assert moved.linear_image.value == fresh.linear_image.value
     assert moved.nonlinear_image.value == fresh.nonlinear_image.value

@@ -9,22 +9,70 @@ equations are compiled, instead of one Python call per stage. The equations are 
 kernels of :mod:`bva_lib.system.kernels`, chosen by their ``kind``; a solver of any
 other equations uses :func:`bva_lib.solvers.integrate.integrate`.
 
-Tests check the trajectories, event times and dense output against ``solve_ivp``.
+The step sizes differ from SciPy's only by rounding (the error estimate is a difference
+of stages, summed in another order), about 1e-8 relative; tests check the steps,
+trajectories, event times and dense output against ``solve_ivp``.
+
 Compiled code is cached on disk (Numba's ``cache=True``), so a new process loads it in
-a fraction of a second instead of compiling it again.
+a fraction of a second instead of compiling it again. Numba notices a change of this
+file but not of the kernels compiled into the integrator, so on import the integrator's
+cached code is removed when the kernels' source differs from the one it was compiled
+with (:func:`forget_stale_compilations`).
 """
 
+import hashlib
 import math
+from pathlib import Path
+from typing import NamedTuple
 
 import numba
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _coefficients
 
+from ..system import kernels
 from ..system.kernels import derivatives, event_values
 
-__all__ = ["run", "compile_now", "DenseSolution", "COMPLETED_CODE", "EVENT_CODE", "FAILED_CODE"]
+__all__ = ["run", "Run", "EVENTS", "compile_now", "forget_stale_compilations", "DenseSolution",
+           "COMPLETED_CODE", "EVENT_CODE", "FAILED_CODE"]  # fmt: skip
 
 COMPLETED_CODE, EVENT_CODE, FAILED_CODE = 0, 1, -1
+
+
+def forget_stale_compilations(folder=None, sources=None):
+    """Remove the integrator's cached compilations if the kernels' source changed.
+
+    Parameters
+    ----------
+    folder : path, optional
+        Numba's cache of this module (default its ``__pycache__``).
+    sources : list of path, optional
+        The source files compiled into the integrator (default the kernels' module).
+
+    Returns
+    -------
+    bool
+        True when cached code was removed (or there was no record of the sources).
+    """
+    folder = Path(__file__).parent / "__pycache__" if folder is None else Path(folder)
+    sources = [Path(kernels.__file__)] if sources is None else [Path(p) for p in sources]
+    digest = hashlib.sha256(b"".join(path.read_bytes() for path in sources)).hexdigest()
+    stamp = folder / "dop853.kernels.sha256"
+    try:
+        if stamp.read_text() == digest:
+            return False
+    except OSError:
+        pass
+    try:
+        for path in folder.glob("dop853.*.nb[ic]"):
+            path.unlink(missing_ok=True)
+        folder.mkdir(parents=True, exist_ok=True)
+        stamp.write_text(digest)
+    except OSError:  # a read-only installation: Numba cannot cache there either
+        pass
+    return True
+
+
+forget_stale_compilations()
 
 _N_STAGES = _coefficients.N_STAGES  # 12
 _A = np.ascontiguousarray(_coefficients.A[:_N_STAGES, :_N_STAGES])
@@ -91,7 +139,8 @@ def _event_at(kind, p, t_old, h, y_old, F, t, which, y_tmp, g_tmp):
 @numba.njit(cache=True, error_model="numpy")
 def _brentq(kind, p, t_old, h, y_old, F, xa, xb, which, y_tmp, g_tmp):
     """scipy.optimize.brentq (its C algorithm) on one event over the dense output,
-    with solve_ivp's tolerances xtol = rtol = 4 eps."""
+    with solve_ivp's tolerances xtol = rtol = 4 eps; NaN where SciPy raises (no sign
+    change over the step, or no convergence)."""
     xtol = rtol = 4 * _EPS
     xpre, xcur = xa, xb
     xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
@@ -101,6 +150,8 @@ def _brentq(kind, p, t_old, h, y_old, F, xa, xb, which, y_tmp, g_tmp):
         return xpre
     if fcur == 0:
         return xcur
+    if np.signbit(fpre) == np.signbit(fcur):  # SciPy's brentq raises ValueError here
+        return np.nan
     for _ in range(100):
         if fpre != 0 and fcur != 0 and (np.signbit(fpre) != np.signbit(fcur)):
             xblk, fblk = xpre, fpre
@@ -131,7 +182,7 @@ def _brentq(kind, p, t_old, h, y_old, F, xa, xb, which, y_tmp, g_tmp):
         else:
             xcur += delta if sbis > 0 else -delta
         fcur = _event_at(kind, p, t_old, h, y_old, F, xcur, which, y_tmp, g_tmp)
-    return xcur
+    return np.nan  # not converged in 100 iterations (SciPy raises RuntimeError)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -156,6 +207,12 @@ def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval):
     t = t0
     ts[0] = t0
     steps, i_eval = 0, 0
+    if t_bound == t0:  # nothing to integrate: SciPy finishes at once
+        while i_eval < t_eval.size and t_eval[i_eval] <= t0:
+            y_eval[i_eval] = y
+            i_eval += 1
+        return (COMPLETED_CODE, -1, np.nan, ts[:1], hs[:0], y_olds[:0], Fs[:0],
+                y_eval[:i_eval], y)  # fmt: skip
     status, which, t_event = COMPLETED_CODE, -1, np.nan
     while True:
         # --- one step of RungeKutta._step_impl
@@ -168,7 +225,7 @@ def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval):
         while True:
             if h_abs < min_step:
                 return (FAILED_CODE, -1, t, ts[: steps + 1], hs[:steps], y_olds[:steps],
-                        Fs[:steps], y_eval[:i_eval])  # fmt: skip
+                        Fs[:steps], y_eval[:i_eval], y)  # fmt: skip
             t_new = t + h_abs
             if t_new - t_bound > 0:
                 t_new = t_bound
@@ -264,12 +321,17 @@ def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval):
                 if g[e] >= 0 and g_new[e] <= 0:
                     root = _brentq(kind, p, t_old, h, y_olds[steps - 1], F, t_old, t, e,
                                    y_tmp, g_tmp)  # fmt: skip
+                    if np.isnan(root):  # the event's root search failed
+                        ts[steps] = t
+                        return (FAILED_CODE, e, t, ts[: steps + 1], hs[:steps], y_olds[:steps],
+                                Fs[:steps], y_eval[:i_eval], y)  # fmt: skip
                     if root < first:
                         first, which = root, e
             if first < np.inf:
                 status, t_event = EVENT_CODE, first
                 t = first
                 ts[steps] = first
+                _dense(t_old, h, y_olds[steps - 1], F, first, y)  # the state at the event
             g[:] = g_new
         # --- outputs at t_eval within (t_old, t]
         while i_eval < t_eval.size and t_eval[i_eval] <= t:
@@ -278,7 +340,7 @@ def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval):
             i_eval += 1
         if status == EVENT_CODE or finished:
             return (status, which, t_event, ts[: steps + 1], hs[:steps], y_olds[:steps],
-                    Fs[:steps], y_eval[:i_eval])  # fmt: skip
+                    Fs[:steps], y_eval[:i_eval], y)  # fmt: skip
 
 
 class DenseSolution:
@@ -313,6 +375,40 @@ class DenseSolution:
         return y[0] if scalar else y.T
 
 
+class Run(NamedTuple):
+    """The outcome of :func:`run`.
+
+    Attributes
+    ----------
+    code : int
+        ``COMPLETED_CODE`` (0), ``EVENT_CODE`` (1) or ``FAILED_CODE`` (-1).
+    which : int
+        The event that stopped the integration, or whose root search failed (-1 if none).
+    t_end : float
+        The event's time, or where the integrator failed, s; NaN when completed.
+    ts : ndarray
+        The step boundaries, from the start (the last one the event's time).
+    y_eval : ndarray, shape (len(t_eval), n)
+        The states at the output times reached.
+    solution : DenseSolution
+    states : ndarray, shape (len(ts), n)
+        The states at the step boundaries (the last one at the event).
+    """
+
+    code: int
+    which: int
+    t_end: float
+    ts: np.ndarray
+    y_eval: np.ndarray
+    solution: DenseSolution
+    states: np.ndarray
+
+
+EVENTS = {kernels.ROLLING: (0, 2), kernels.STICK: (0, 2, 3), kernels.SLIP: (0, 2, 3),
+          kernels.SPATIAL: (0, 2)}  # fmt: skip
+"""The numbers of terminal events each kernel can give (its first 0, 2 or 3 events)."""
+
+
 def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
         max_step=np.inf):  # fmt: skip
     """Integrate a model kernel from ``t_span[0]`` to ``t_span[1]`` (forwards).
@@ -324,9 +420,9 @@ def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
     parameters : ndarray
         From :func:`bva_lib.system.kernels.parameters`.
     n_events : int
-        How many of the kernel's events are terminal (0, 2 or 3).
+        How many of the kernel's events are terminal (:data:`EVENTS`).
     t_span : (float, float)
-        Start and end times, s.
+        Start and end times, s (end >= start).
     y0 : array_like
         Initial state.
     rtol, atol : float
@@ -338,24 +434,29 @@ def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
 
     Returns
     -------
-    code : int
-        ``COMPLETED_CODE`` (0), ``EVENT_CODE`` (1) or ``FAILED_CODE`` (-1).
-    which : int
-        The event that stopped the integration (-1 if none).
-    t_end : float
-        The event's time (or where the integrator failed), s; NaN when completed.
-    ts : ndarray
-        The step boundaries (the last one the event's time).
-    y_eval : ndarray, shape (len(t_eval), n)
-        The states at the output times reached.
-    solution : DenseSolution
+    Run
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind``, a number of events the kernel does not give, or an end
+        time before the start.
     """
-    t_eval = np.empty(0) if t_eval is None else np.asarray(t_eval, dtype=float)
-    y0 = np.asarray(y0, dtype=float).copy()
-    code, which, t_end, ts, hs, y_olds, Fs, y_eval = _run(
-        int(kind), np.asarray(parameters, dtype=float), int(n_events), float(t_span[0]),
-        float(t_span[1]), y0, float(rtol), float(atol), float(max_step), t_eval)  # fmt: skip
-    return code, which, t_end, ts, y_eval, DenseSolution(ts, hs, y_olds, Fs, y0)
+    if kind not in EVENTS:
+        raise ValueError(f"kind must be one of {sorted(EVENTS)}, got {kind!r}")
+    if n_events not in EVENTS[kind]:
+        raise ValueError(f"n_events: the kernel {kind} gives {EVENTS[kind]} events, "
+                         f"got {n_events!r}")  # fmt: skip
+    if not t_span[1] >= t_span[0]:
+        raise ValueError(f"t_span: the end must not come before the start, got {t_span!r}")
+    t_eval = np.ascontiguousarray(np.empty(0) if t_eval is None else t_eval, dtype=float)
+    y0 = np.array(y0, dtype=float)  # a contiguous copy
+    code, which, t_end, ts, hs, y_olds, Fs, y_eval, y_end = _run(
+        int(kind), np.ascontiguousarray(parameters, dtype=float), int(n_events),
+        float(t_span[0]), float(t_span[1]), y0, float(rtol), float(atol), float(max_step),
+        t_eval)  # fmt: skip
+    states = np.vstack([y_olds, y_end[None]])
+    return Run(code, which, t_end, ts, y_eval, DenseSolution(ts, hs, y_olds, Fs, y0), states)
 
 
 def compile_now():

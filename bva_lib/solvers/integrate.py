@@ -36,8 +36,9 @@ class Integration:
         When the event occurred, s.
     t, y : ndarray
         The integrator's output times and states (at ``t_eval`` when given).
-    solution : OdeSolution or None
-        Dense output over the integrated span.
+    solution : OdeSolution or DenseSolution or None
+        Dense output over the integrated span (SciPy's, or
+        :class:`bva_lib.solvers.dop853.DenseSolution` of the compiled route).
     """
 
     status: str
@@ -113,19 +114,22 @@ def _integrate_compiled(kernel, t_span, y0, events, rtol, atol, t_eval):
     from . import dop853
 
     kind, parameters = kernel
-    code, which, t_end, ts, y_eval, solution = dop853.run(
-        kind, parameters, len(events), t_span, y0, rtol=rtol, atol=atol, t_eval=t_eval
-    )
-    if t_eval is None:
-        t, y = ts, solution(ts)
+    run = dop853.run(kind, parameters, len(events), t_span, y0, rtol=rtol, atol=atol,
+                     t_eval=t_eval)  # fmt: skip
+    if t_eval is None or run.code == dop853.FAILED_CODE:  # the steps (where it failed)
+        t, y = run.ts, run.states.T
     else:
-        t, y = np.asarray(t_eval, dtype=float)[: len(y_eval)], y_eval.T
-    if code == dop853.FAILED_CODE:
-        return Integration(FAILED, f"the integrator failed at t = {t_end:.6g} s: Required "
-                           "step size is less than spacing between numbers.", None, t, y,
-                           solution)  # fmt: skip
-    if code == dop853.EVENT_CODE:
-        name = list(events)[which]
-        return Integration(name, events[name][1].format(t=t_end), float(t_end), t, y, solution)
-    return Integration(COMPLETED, f"completed: t = {t[-1]:.6g} s inside the model's domain",
-                       None, t, y, solution)  # fmt: skip
+        t, y = np.asarray(t_eval, dtype=float)[: len(run.y_eval)], run.y_eval.T
+    if run.code == dop853.FAILED_CODE:
+        why = (f"the root search of the event {list(events)[run.which]!r} failed"
+               if run.which >= 0 else "Required step size is less than spacing between "
+               "numbers.")  # fmt: skip
+        return Integration(FAILED, f"the integrator failed at t = {run.t_end:.6g} s: {why}",
+                           None, t, y, run.solution)  # fmt: skip
+    if run.code == dop853.EVENT_CODE:
+        name = list(events)[run.which]
+        return Integration(name, events[name][1].format(t=run.t_end), float(run.t_end), t, y,
+                           run.solution)  # fmt: skip
+    end = t[-1] if len(t) else run.ts[-1]
+    return Integration(COMPLETED, f"completed: t = {end:.6g} s inside the model's domain",
+                       None, t, y, run.solution)  # fmt: skip

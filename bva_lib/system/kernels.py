@@ -6,7 +6,7 @@ compiles: plain functions of a time, a state array and a parameter array that wr
 their results into an output array. :mod:`bva_lib.solvers.dop853` integrates them; a
 test checks every kernel against the vectorised definition at random states.
 
-Three models, chosen by an integer ``kind``:
+Four models, chosen by an integer ``kind``:
 
 - ``ROLLING``: the paper's rolling model, state ``(x, x_dot, eta, eta_dot)``;
 - ``STICK``: rolling with the ball's spin speed u = r phi_dot as a fifth state
