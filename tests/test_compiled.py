@@ -290,3 +290,24 @@ def test_the_harmonic_balance_kernel_is_the_residual_and_its_partials(params):
     np.testing.assert_allclose(stacked[1], model.residual(
         params, phase[:10], y[[0, 2], 10:20], y[[1, 3], 10:20], qdd[:, 10:20], 1.0), rtol=1e-13,
         atol=1e-13)  # fmt: skip
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER])
+def test_the_compiled_balance_is_the_generic_one(params):
+    # the ball's harmonic balance projects its residual in one compiled call; the generic
+    # HarmonicBalance does it with NumPy from the residual and partials callables
+    from bva_lib.solvers.harmonic_balance import HarmonicBalance
+    from bva_lib.studies.response import BallHarmonicBalance
+
+    hb = BallHarmonicBalance(params, harmonics=7)
+    omega = 1.2 * params.omega0
+    z = hb.solve(omega, hb.linear_guess(omega)).x
+    rng = np.random.default_rng(15)
+    stack = z + 0.2 * rng.normal(size=(4, hb.size)) * np.max(np.abs(z))
+    frequencies = rng.uniform(0.7, 1.6, 4) * params.omega0
+    compiled = hb.residual_batch(stack, frequencies, jacobian=True)
+    generic = HarmonicBalance.residual_batch(hb, stack, frequencies, jacobian=True)
+    for got, want in zip(compiled, generic, strict=True):
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+    np.testing.assert_allclose(hb.residual_batch(stack, frequencies), generic[0], rtol=1e-12,
+                               atol=1e-12 * np.max(np.abs(generic[0])))  # fmt: skip

@@ -145,10 +145,20 @@ class BallHarmonicBalance(HarmonicBalance):
             return kernels.rolling_residual(constants, phase, q, qd, qdd, partials=True)[1:]
 
         super().__init__(residual, partials, 2, harmonics, samples, scale=max(params.f0, 1e-6))
+        self._constants = constants
+        self._bases = tuple(np.ascontiguousarray(basis) for basis in self._stack)
+        self._projection = np.ascontiguousarray(self.P)
         self.fine_tau = 2 * np.pi * np.arange(fine) / fine
         self.magnus_steps = validation.count("magnus_steps", magnus_steps, 2)
         self.out_of_plane = bool(out_of_plane)
         self.stability = bool(stability)
+
+    def residual_batch(self, z, omega, jacobian=False):
+        """:meth:`~bva_lib.solvers.harmonic_balance.HarmonicBalance.residual_batch`, in one
+        compiled call (:func:`bva_lib.system.kernels.rolling_balance`, the same quantities)."""
+        z = np.asarray(z, dtype=float).reshape(-1, self.size)
+        return kernels.rolling_balance(self._constants, self.tau, self._bases,
+                                       self._projection, z, omega, jacobian)  # fmt: skip
 
     def linear_guess(self, omega):
         """Coefficients of the linearised steady state (a good start far from folds)."""

@@ -27,7 +27,9 @@ The parameter array is made by :func:`parameters` (:func:`spatial_parameters`).
 For the harmonic balance, :func:`rolling_residual` gives the residual r = M q'' - f of
 the rolling model and its partial derivatives at many phases in one compiled call
 (:func:`bva_lib.system.model.residual` and
-:func:`~bva_lib.system.model.residual_partials`, the same formulas).
+:func:`~bva_lib.system.model.residual_partials`, the same formulas), and
+:func:`rolling_balance` the whole projected residual with its Jacobian (what
+:class:`bva_lib.solvers.harmonic_balance.HarmonicBalance` computes from them with NumPy).
 """
 
 import math
@@ -38,7 +40,7 @@ import numpy as np
 from .model import SPIN_INERTIA
 
 __all__ = ["ROLLING", "STICK", "SLIP", "SPATIAL", "parameters", "spatial_parameters",
-           "derivatives", "event_values", "rolling_residual"]  # fmt: skip
+           "derivatives", "event_values", "rolling_residual", "rolling_balance"]  # fmt: skip
 
 ROLLING, STICK, SLIP, SPATIAL = 0, 1, 2, 3
 
@@ -268,3 +270,98 @@ def rolling_residual(p, phase, q, qd, qdd, partials=False):
     if not partials:
         return r.reshape(shape + (2,))
     return (r.reshape(shape + (2,)), *(b.reshape(shape + (2, 2)) for b in blocks))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rolling_balance(p, tau, E, ED, EDD, P, z, omega, jacobian, R, J, dR):
+    a11, rbar, nu_rbar, w0_sq = p[_A11], p[_RBAR], p[_NU_RBAR], p[_W0_SQ]
+    two_nx, two_neta_rbar, g, f0, spin = p[_TWO_NX], p[_TWO_NETA_RBAR], p[_G], p[_F0], p[_SPIN]
+    n_phases, nc = E.shape
+    r = np.empty((n_phases, 2))
+    dq = np.zeros((n_phases, 2, 2))
+    dqd = np.zeros((n_phases, 2, 2))
+    dqdd = np.empty((n_phases, 2, 2))
+    W = np.empty((n_phases, nc))
+    rate = np.empty((n_phases, 2))
+    for b in range(z.shape[0]):
+        w = omega[b]
+        c = np.ascontiguousarray(z[b].reshape(2, nc).T)  # (nc, 2)
+        q, first, second = E @ c, ED @ c, EDD @ c  # (N, 2): q, dq/dtau, d2q/dtau2
+        for n in range(n_phases):
+            x, eta = q[n, 0], q[n, 1]
+            xd, etad = w * first[n, 0], w * first[n, 1]
+            xdd, etadd = w * w * second[n, 0], w * w * second[n, 1]
+            s, co = math.sin(eta), math.cos(eta)
+            force_x = (-two_nx * xd - w0_sq * x - nu_rbar * s * etad**2
+                       + f0 * math.sin(p[_OMEGA] * tau[n]))  # fmt: skip
+            force_eta = -g * s - two_neta_rbar * etad
+            r[n, 0] = a11 * xdd + (-nu_rbar * co) * etadd - force_x
+            r[n, 1] = -co * xdd + (rbar + spin) * etadd - force_eta
+            if jacobian:
+                dq[n, 0, 0] = w0_sq
+                dq[n, 0, 1] = nu_rbar * s * etadd + nu_rbar * co * etad**2
+                dq[n, 1, 1] = s * xdd + g * co
+                dqd[n, 0, 0], dqd[n, 0, 1] = two_nx, 2 * nu_rbar * s * etad
+                dqd[n, 1, 1] = two_neta_rbar
+                dqdd[n, 0, 0], dqdd[n, 0, 1] = a11, -nu_rbar * co
+                dqdd[n, 1, 0], dqdd[n, 1, 1] = -co, rbar + spin
+        projected = P @ r  # (nc, 2)
+        for i in range(2):
+            R[b, i * nc : (i + 1) * nc] = projected[:, i]
+        if not jacobian:
+            continue
+        for e in range(2):
+            for v in range(2):
+                for n in range(n_phases):
+                    k0, k1, k2 = dq[n, e, v], w * dqd[n, e, v], w * w * dqdd[n, e, v]
+                    for k in range(nc):
+                        W[n, k] = k0 * E[n, k] + k1 * ED[n, k] + k2 * EDD[n, k]
+                J[b, e * nc : (e + 1) * nc, v * nc : (v + 1) * nc] = P @ W
+        for n in range(n_phases):
+            for i in range(2):
+                rate[n, i] = (dqd[n, i, 0] * first[n, 0] + dqd[n, i, 1] * first[n, 1]
+                              + 2 * w * (dqdd[n, i, 0] * second[n, 0]
+                                         + dqdd[n, i, 1] * second[n, 1]))  # fmt: skip
+        projected = P @ rate
+        for i in range(2):
+            dR[b, i * nc : (i + 1) * nc] = projected[:, i]
+
+
+def rolling_balance(p, tau, bases, projection, z, omega, jacobian=False):
+    """The harmonic balance's projected residual of the rolling model, compiled.
+
+    The same quantities as :meth:`bva_lib.solvers.harmonic_balance.HarmonicBalance.residual_batch`
+    with the residual and partials of :func:`rolling_residual`, in one compiled call per
+    stack of orbits (a test compares the two).
+
+    Parameters
+    ----------
+    p : ndarray
+        From :func:`parameters` with omega = 1 (the force written in the phase).
+    tau : ndarray, shape (N,)
+        The AFT phases.
+    bases : (ndarray, ndarray, ndarray), each (N, 2 H + 1)
+        The Fourier basis at the phases and its first and second phase derivatives.
+    projection : ndarray, shape (2 H + 1, N)
+        The Galerkin projection.
+    z : ndarray, shape (b, 2 (2 H + 1))
+        The unknowns of b orbits.
+    omega : ndarray, shape (b,)
+        Their frequencies, rad/s.
+    jacobian : bool
+        Also dR/dz and dR/domega.
+
+    Returns
+    -------
+    R : ndarray, shape (b, 2 (2 H + 1))
+    J : ndarray, shape (b, 2 (2 H + 1), 2 (2 H + 1)), only with ``jacobian``
+    dR : ndarray, shape (b, 2 (2 H + 1)), only with ``jacobian``
+    """
+    z = np.ascontiguousarray(z, dtype=float)
+    omega = np.ascontiguousarray(omega, dtype=float).reshape(-1)
+    b, size = z.shape
+    R = np.empty((b, size))
+    J = np.empty((b, size, size) if jacobian else (0, 0, 0))
+    dR = np.empty((b, size) if jacobian else (0, 0))
+    _rolling_balance(p, tau, *bases, projection, z, omega, bool(jacobian), R, J, dR)
+    return (R, J, dR) if jacobian else R
