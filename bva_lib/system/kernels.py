@@ -1,10 +1,11 @@
 """The model's equations as compiled scalar kernels, for the compiled integrator.
 
-The same equations as :func:`bva_lib.system.model.scalar_rhs` (and so as
-:func:`~bva_lib.system.model.free_equations`), written once more in the form Numba
-compiles: plain functions of a time, a state array and a parameter array that write
-their results into an output array. :mod:`bva_lib.solvers.dop853` integrates them; a
-test checks every kernel against the vectorised definition at random states.
+The equations of :func:`bva_lib.system.model.free_equations` with the friction law
+closed, and of the spatial model's Lagrange route, as plain scalar functions of a time,
+a state array and a parameter array that Numba compiles. :mod:`bva_lib.solvers.dop853`
+integrates them, and the scalar right-hand sides that ``solve_ivp`` is given
+(:func:`bva_lib.system.model.scalar_rhs`, :func:`bva_lib.system.spatial.scalar_lagrange_rhs`)
+call them; a test checks every kernel against the vectorised definition at random states.
 
 Four models, chosen by an integer ``kind``:
 
@@ -40,7 +41,8 @@ import numpy as np
 from .model import SPIN_INERTIA
 
 __all__ = ["ROLLING", "STICK", "SLIP", "SPATIAL", "parameters", "spatial_parameters",
-           "derivatives", "event_values", "rolling_residual", "rolling_balance"]  # fmt: skip
+           "accelerations", "derivatives", "event_values", "rolling_residual",
+           "rolling_balance"]  # fmt: skip
 
 ROLLING, STICK, SLIP, SPATIAL = 0, 1, 2, 3
 
@@ -153,7 +155,7 @@ def _spatial(p, t, state, out):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _accelerations(kind, p, t, y):
+def accelerations(kind, p, t, y):
     """(x'', eta'', T, N): accelerations and contact forces per ball mass, m/s^2."""
     eta, etad = y[2], y[3]
     s, c = math.sin(eta), math.cos(eta)
@@ -186,7 +188,7 @@ def derivatives(kind, p, t, y, out):
     if kind == SPATIAL:
         _spatial(p, t, y, out)
         return
-    x_dd, eta_dd, tangential, _ = _accelerations(kind, p, t, y)
+    x_dd, eta_dd, tangential, _ = accelerations(kind, p, t, y)
     out[0] = y[1]
     out[1] = x_dd
     out[2] = y[3]
@@ -210,7 +212,7 @@ def event_values(kind, p, t, y, out):
         out[0] = ce * cp
         out[1] = (se * cp * acc[4] - sp * acc[5] + p[9] * ce * cp + p[8] * speed2) / p[9]
         return
-    _, _, tangential, normal = _accelerations(kind, p, t, y)
+    _, _, tangential, normal = accelerations(kind, p, t, y)
     out[0] = math.pi / 2 - abs(y[2])
     out[1] = normal
     if out.size > 2:
@@ -221,24 +223,32 @@ def event_values(kind, p, t, y, out):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _rolling_residual(p, phase, x, eta, xd, etad, xdd, etadd, with_partials, r, dq, dqd, dqdd):
+def _residual_at(p, i, phase, x, eta, xd, etad, xdd, etadd, with_partials, r, dq, dqd, dqdd):
+    """Row i of the rolling residual r = M q'' - f and, with partials, of its derivatives
+    (the entries the rows' zero-filled arrays do not already hold)."""
     a11, rbar, nu_rbar, w0_sq = p[_A11], p[_RBAR], p[_NU_RBAR], p[_W0_SQ]
-    two_nx, two_neta_rbar, g, f0, spin = p[_TWO_NX], p[_TWO_NETA_RBAR], p[_G], p[_F0], p[_SPIN]
+    two_nx, two_neta_rbar, g, spin = p[_TWO_NX], p[_TWO_NETA_RBAR], p[_G], p[_SPIN]
+    s, c = math.sin(eta), math.cos(eta)
+    force_x = (-two_nx * xd - w0_sq * x - nu_rbar * s * etad**2
+               + p[_F0] * math.sin(p[_OMEGA] * phase))  # fmt: skip
+    force_eta = -g * s - two_neta_rbar * etad
+    r[i, 0] = a11 * xdd + (-nu_rbar * c) * etadd - force_x
+    r[i, 1] = -c * xdd + (rbar + spin) * etadd - force_eta
+    if with_partials:
+        dq[i, 0, 0], dq[i, 1, 0] = w0_sq, 0.0
+        dq[i, 0, 1] = nu_rbar * s * etadd + nu_rbar * c * etad**2
+        dq[i, 1, 1] = s * xdd + g * c
+        dqd[i, 0, 0], dqd[i, 1, 0] = two_nx, 0.0
+        dqd[i, 0, 1], dqd[i, 1, 1] = 2 * nu_rbar * s * etad, two_neta_rbar
+        dqdd[i, 0, 0], dqdd[i, 0, 1] = a11, -nu_rbar * c
+        dqdd[i, 1, 0], dqdd[i, 1, 1] = -c, rbar + spin
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rolling_residual(p, phase, x, eta, xd, etad, xdd, etadd, with_partials, r, dq, dqd, dqdd):
     for i in range(phase.size):
-        s, c = math.sin(eta[i]), math.cos(eta[i])
-        force_x = (-two_nx * xd[i] - w0_sq * x[i] - nu_rbar * s * etad[i] ** 2
-                   + f0 * math.sin(p[_OMEGA] * phase[i]))  # fmt: skip
-        force_eta = -g * s - two_neta_rbar * etad[i]
-        r[i, 0] = a11 * xdd[i] + (-nu_rbar * c) * etadd[i] - force_x
-        r[i, 1] = -c * xdd[i] + (rbar + spin) * etadd[i] - force_eta
-        if with_partials:
-            dq[i, 0, 0], dq[i, 1, 0] = w0_sq, 0.0
-            dq[i, 0, 1] = nu_rbar * s * etadd[i] + nu_rbar * c * etad[i] ** 2
-            dq[i, 1, 1] = s * xdd[i] + g * c
-            dqd[i, 0, 0], dqd[i, 1, 0] = two_nx, 0.0
-            dqd[i, 0, 1], dqd[i, 1, 1] = 2 * nu_rbar * s * etad[i], two_neta_rbar
-            dqdd[i, 0, 0], dqdd[i, 0, 1] = a11, -nu_rbar * c
-            dqdd[i, 1, 0], dqdd[i, 1, 1] = -c, rbar + spin
+        _residual_at(p, i, phase[i], x[i], eta[i], xd[i], etad[i], xdd[i], etadd[i],
+                     with_partials, r, dq, dqd, dqdd)  # fmt: skip
 
 
 def rolling_residual(p, phase, q, qd, qdd, partials=False):
@@ -274,8 +284,6 @@ def rolling_residual(p, phase, q, qd, qdd, partials=False):
 
 @numba.njit(cache=True, error_model="numpy")
 def _rolling_balance(p, tau, E, ED, EDD, P, z, omega, jacobian, R, J, dR):
-    a11, rbar, nu_rbar, w0_sq = p[_A11], p[_RBAR], p[_NU_RBAR], p[_W0_SQ]
-    two_nx, two_neta_rbar, g, f0, spin = p[_TWO_NX], p[_TWO_NETA_RBAR], p[_G], p[_F0], p[_SPIN]
     n_phases, nc = E.shape
     r = np.empty((n_phases, 2))
     dq = np.zeros((n_phases, 2, 2))
@@ -288,23 +296,9 @@ def _rolling_balance(p, tau, E, ED, EDD, P, z, omega, jacobian, R, J, dR):
         c = np.ascontiguousarray(z[b].reshape(2, nc).T)  # (nc, 2)
         q, first, second = E @ c, ED @ c, EDD @ c  # (N, 2): q, dq/dtau, d2q/dtau2
         for n in range(n_phases):
-            x, eta = q[n, 0], q[n, 1]
-            xd, etad = w * first[n, 0], w * first[n, 1]
-            xdd, etadd = w * w * second[n, 0], w * w * second[n, 1]
-            s, co = math.sin(eta), math.cos(eta)
-            force_x = (-two_nx * xd - w0_sq * x - nu_rbar * s * etad**2
-                       + f0 * math.sin(p[_OMEGA] * tau[n]))  # fmt: skip
-            force_eta = -g * s - two_neta_rbar * etad
-            r[n, 0] = a11 * xdd + (-nu_rbar * co) * etadd - force_x
-            r[n, 1] = -co * xdd + (rbar + spin) * etadd - force_eta
-            if jacobian:
-                dq[n, 0, 0] = w0_sq
-                dq[n, 0, 1] = nu_rbar * s * etadd + nu_rbar * co * etad**2
-                dq[n, 1, 1] = s * xdd + g * co
-                dqd[n, 0, 0], dqd[n, 0, 1] = two_nx, 2 * nu_rbar * s * etad
-                dqd[n, 1, 1] = two_neta_rbar
-                dqdd[n, 0, 0], dqdd[n, 0, 1] = a11, -nu_rbar * co
-                dqdd[n, 1, 0], dqdd[n, 1, 1] = -co, rbar + spin
+            _residual_at(p, n, tau[n], q[n, 0], q[n, 1], w * first[n, 0], w * first[n, 1],
+                         w * w * second[n, 0], w * w * second[n, 1], jacobian, r, dq, dqd,
+                         dqdd)  # fmt: skip
         projected = P @ r  # (nc, 2)
         for i in range(2):
             R[b, i * nc : (i + 1) * nc] = projected[:, i]

@@ -30,8 +30,6 @@ The rolling mass matrix has determinant rbar (1.4 (1 + nu) - nu cos^2 eta) > 0,
 so it is never singular.
 """
 
-import math
-
 import numpy as np
 
 __all__ = [
@@ -228,9 +226,10 @@ def rhs(t, y, params, omega):
 def scalar_rhs(params, omega, slip=None):
     """A fast scalar form of the same equations for :func:`scipy.integrate.solve_ivp`.
 
-    The equations of :func:`free_equations` with the friction law closed, written
-    with ``math`` instead of NumPy (solve_ivp calls it once per stage). A test checks
-    it against the vectorised definition at random states.
+    The equations of :func:`free_equations` with the friction law closed, evaluated by
+    their compiled kernel (:func:`bva_lib.system.kernels.accelerations`; solve_ivp calls
+    it once per stage). A test checks it against the vectorised definition at random
+    states.
 
     Parameters
     ----------
@@ -248,41 +247,18 @@ def scalar_rhs(params, omega, slip=None):
         the accelerations (m/s^2, rad/s^2), and the tangential and normal contact forces
         per ball mass (m/s^2).
     """
-    p = params
-    a11, rbar, nu_rbar = 1 + p.nu, p.rbar, p.nu * p.rbar
-    w0_sq, two_nx, two_neta_rbar, g, f0 = p.omega0**2, 2 * p.n_x, 2 * p.n_eta * p.rbar, p.g, p.f0
-    spin = SPIN_INERTIA * rbar
-    sin, cos = math.sin, math.cos
-
-    def rolling(t, y):
-        x, xd, eta, etad = y[0], y[1], y[2], y[3]
-        s, c = sin(eta), cos(eta)
-        b_x = f0 * sin(omega * t) - two_nx * xd - w0_sq * x - nu_rbar * s * etad * etad
-        b_eta = -g * s - two_neta_rbar * etad
-        a12, a22 = -nu_rbar * c, rbar + spin
-        det = a11 * a22 + a12 * c
-        x_dd = (b_x * a22 - a12 * b_eta) / det
-        eta_dd = (a11 * b_eta + c * b_x) / det
-        return x_dd, eta_dd, -spin * eta_dd, g * c + x_dd * s + rbar * etad * etad
+    from . import kernels  # the kernels take SPIN_INERTIA from this module
 
     if slip is None:
-        return rolling
-    sm = float(slip)
+        kind, constants = kernels.ROLLING, kernels.parameters(params, omega)
+    else:
+        kind, constants = kernels.SLIP, kernels.parameters(params, omega, slip=float(slip))
+    accelerations = kernels.accelerations
 
-    def slipping(t, y):
-        x, xd, eta, etad = y[0], y[1], y[2], y[3]
-        s, c = sin(eta), cos(eta)
-        b_x = f0 * sin(omega * t) - two_nx * xd - w0_sq * x - nu_rbar * s * etad * etad
-        n0 = g * c + rbar * etad * etad
-        b_eta = -g * s - two_neta_rbar * etad - sm * n0
-        a12, a21 = -nu_rbar * c, -c + sm * s
-        det = a11 * rbar - a12 * a21
-        x_dd = (b_x * rbar - a12 * b_eta) / det
-        eta_dd = (a11 * b_eta - a21 * b_x) / det
-        normal = n0 + x_dd * s
-        return x_dd, eta_dd, -sm * normal, normal
+    def rhs(t, y):
+        return accelerations(kind, constants, float(t), np.asarray(y, dtype=float))
 
-    return slipping
+    return rhs
 
 
 def linearisation(params):

@@ -219,73 +219,27 @@ def lagrange_rhs(params, omega, *, direction=0.0, spin=0.0):
 
 
 def scalar_lagrange_rhs(params, omega, *, direction=0.0, spin=0.0):
-    """:func:`lagrange_rhs` written with ``math`` for one state (solve_ivp calls it per stage).
+    """:func:`lagrange_rhs` for one state, by its compiled kernel (solve_ivp calls it per stage).
 
     The carrier rows give x'' (and y'') in terms of eta'' and psi''; put into the two
-    ball rows they leave a 2 x 2 system, solved by Cramer's rule. A test checks it
+    ball rows they leave a 2 x 2 system, solved by Cramer's rule
+    (:func:`bva_lib.system.kernels.derivatives` with ``SPATIAL``). A test checks it
     against :func:`lagrange_accelerations` at random states.
 
     Returns
     -------
     callable
-        ``f(t, y)`` with ``y = (x, y, eta, psi, x', y', eta', psi')``, a list.
+        ``f(t, y)`` with ``y = (x, y, eta, psi, x', y', eta', psi')``, an array.
     """
-    p = params
-    cos_a, sin_a = force_direction(direction)
-    moving = carrier_moves_in_y(p)
-    w_x2, w_y2 = p.omega0**2, (p.omega0_y**2 if moving else 0.0)
-    n_x, n_y = p.n_x, (p.n_y if moving else 0.0)
-    nu, rbar, g, n_eta, f0 = p.nu, p.rbar, p.g, p.n_eta, p.f0
-    share = nu * rbar / (1 + nu)  # how the ball's motion drags the carrier
-    sin, cos = math.sin, math.cos
+    from . import kernels
+
+    constants = kernels.spatial_parameters(params, omega, direction=direction, spin=spin)
+    derivatives, kind = kernels.derivatives, kernels.SPATIAL
 
     def rhs(t, state):
-        x, y, eta, psi, xd, yd, etad, psid = state
-        se, ce, sp, cp = sin(eta), cos(eta), sin(psi), cos(psi)
-        # u and its derivatives (see chart)
-        u = (-se * cp, sp, -ce * cp)
-        ue = (-ce * cp, 0.0, se * cp)
-        up = (se * sp, cp, ce * sp)
-        e2, ep, p2 = etad * etad, 2 * etad * psid, psid * psid
-        vel = (se * cp * e2 + ce * sp * ep + se * cp * p2, -sp * p2,
-               ce * cp * e2 - se * sp * ep + ce * cp * p2)  # fmt: skip
-        ud = (ue[0] * etad + up[0] * psid, up[1] * psid, ue[2] * etad + up[2] * psid)
-        push = f0 * sin(omega * t)
-        b_x = push * cos_a - 2 * n_x * xd - w_x2 * x - nu * rbar * vel[0]
-        b_y = (push * sin_a - 2 * n_y * yd - w_y2 * y - nu * rbar * vel[1]) if moving else 0.0
-        # gyroscopic 0.4 sigma u x u', damping, gravity and the velocity part of rho''
-        gx = 0.4 * spin * (u[1] * ud[2] - u[2] * ud[1])
-        gy = 0.4 * spin * (u[2] * ud[0] - u[0] * ud[2])
-        gz = 0.4 * spin * (u[0] * ud[1] - u[1] * ud[0])
-        rest = (1.4 * rbar * vel[0] + gx + 2 * n_eta * rbar * ud[0],
-                1.4 * rbar * vel[1] + gy + 2 * n_eta * rbar * ud[1],
-                1.4 * rbar * vel[2] + gz + 2 * n_eta * rbar * ud[2] + g)  # fmt: skip
-
-        def ball_row(uj):
-            # uj . (X'' + 1.4 rbar rho''/rbar + rest) = 0 with X''_i = (b_i - nu rbar (..))/(1+nu)
-            c_e = (
-                1.4 * rbar * (uj[0] * ue[0] + uj[1] * ue[1] + uj[2] * ue[2])
-                - share * uj[0] * ue[0]
-            )
-            c_p = (
-                1.4 * rbar * (uj[0] * up[0] + uj[1] * up[1] + uj[2] * up[2])
-                - share * uj[0] * up[0]
-            )
-            right = -(uj[0] * rest[0] + uj[1] * rest[1] + uj[2] * rest[2]) - uj[0] * b_x / (1 + nu)
-            if moving:
-                c_e -= share * uj[1] * ue[1]
-                c_p -= share * uj[1] * up[1]
-                right -= uj[1] * b_y / (1 + nu)
-            return c_e, c_p, right
-
-        a11, a12, r1 = ball_row(ue)
-        a21, a22, r2 = ball_row(up)
-        det = a11 * a22 - a12 * a21
-        etadd = (r1 * a22 - a12 * r2) / det
-        psidd = (a11 * r2 - a21 * r1) / det
-        xdd = (b_x - nu * rbar * (ue[0] * etadd + up[0] * psidd)) / (1 + nu)
-        ydd = (b_y - nu * rbar * (ue[1] * etadd + up[1] * psidd)) / (1 + nu) if moving else 0.0
-        return [xd, yd if moving else 0.0, etad, psid, xdd, ydd, etadd, psidd]
+        out = np.empty(8)
+        derivatives(kind, constants, float(t), np.asarray(state, dtype=float), out)
+        return out
 
     return rhs
 
