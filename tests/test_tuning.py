@@ -2,6 +2,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from reference import OTHER
 from scipy.optimize import brentq
 
 import bva_lib
@@ -138,6 +139,23 @@ def test_fixed_point_heights_of_no_values_is_an_empty_table():
     heights = bva_lib.fixed_point_heights(PAPER, "n_eta", [])
     assert heights.shape == (0, 2)
     assert bva_lib.fixed_point_heights(PAPER, "n_eta", [0.18]).shape == (1, 2)
+
+
+@pytest.mark.parametrize("name", ["rbar", "n_eta", "n_x", "f0", "nu", "omega0"])
+def test_fixed_point_heights_of_many_values_are_those_of_each_system(name):
+    # many values are evaluated at once (the closed form is elementwise): the same bits as
+    # one Params per value, and a value out of range names the field
+    values = np.geomspace(0.05, 6.0, 9)
+    expected = [
+        bva_lib.linear_amplitude(
+            changed := dataclasses.replace(OTHER, **{name: v}),
+            np.array(bva_lib.fixed_point_frequencies(changed)),
+        )
+        for v in values
+    ]
+    np.testing.assert_array_equal(bva_lib.fixed_point_heights(OTHER, name, values), expected)
+    with pytest.raises(ValueError, match=f"Params.{name} = -1.0 is out of range"):
+        bva_lib.fixed_point_heights(OTHER, name, [0.1, -1.0])
 
 
 # ------------------------------------------------- the ball's own invariant points (erratum)

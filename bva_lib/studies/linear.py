@@ -16,7 +16,7 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.polynomial import Polynomial
+from numpy.polynomial import polynomial as poly
 
 from ..system.model import linearisation
 
@@ -137,18 +137,26 @@ class LinearPeak:
 
 
 def _afc_polynomials(params):
-    """Numerator N(s) and denominator D(s) of A^2 / f0^2 as polynomials in s = omega^2."""
+    """Numerator N(s) and denominator D(s) of A^2 / f0^2 as polynomials in s = omega^2.
+
+    Coefficient arrays, lowest power first, from NumPy's polynomial functions (the
+    operations ``numpy.polynomial.Polynomial`` performs, without its objects).
+    """
     p = params
-    s = Polynomial([0.0, 1.0])
-    f1_sq = 4 * p.n_x**2 * s
-    f2 = p.g - 1.4 * p.rbar * s
-    f3_sq = 4 * p.n_eta**2 * p.rbar**2 * s
-    f1f3 = 4 * p.n_x * p.n_eta * p.rbar * s  # F1 F3 = 4 n_x n_eta rbar omega^2
-    big_omega = p.omega0**2 - (1 + p.nu) * s
-    f4 = f1f3 - f2 * big_omega
-    f5 = p.nu * p.rbar * s**2
-    f7 = f2**2 + f3_sq
-    denominator = (big_omega**2 + f1_sq) * f7 + 2 * f4 * f5 + f5**2
+    s = np.array([0.0, 1.0])
+    f1_sq = poly.polymul(4 * p.n_x**2, s)
+    f2 = poly.polysub(p.g, poly.polymul(1.4 * p.rbar, s))
+    f3_sq = poly.polymul(4 * p.n_eta**2 * p.rbar**2, s)
+    f1f3 = poly.polymul(4 * p.n_x * p.n_eta * p.rbar, s)  # F1 F3 = 4 n_x n_eta rbar omega^2
+    big_omega = poly.polysub(p.omega0**2, poly.polymul(1 + p.nu, s))
+    f4 = poly.polysub(f1f3, poly.polymul(f2, big_omega))
+    f5 = poly.polymul(p.nu * p.rbar, poly.polypow(s, 2))
+    f7 = poly.polyadd(poly.polypow(f2, 2), f3_sq)
+    denominator = poly.polyadd(
+        poly.polyadd(poly.polymul(poly.polyadd(poly.polypow(big_omega, 2), f1_sq), f7),
+                     poly.polymul(poly.polymul(2, f4), f5)),
+        poly.polypow(f5, 2),
+    )  # fmt: skip
     return f7, denominator
 
 
@@ -183,10 +191,18 @@ def linear_peaks(params):
     if params.f0 == 0:
         return []
     numerator, denominator = _afc_polynomials(params)
-    stationary = numerator.deriv() * denominator - numerator * denominator.deriv()
-    stationary_d = stationary.deriv()
+    stationary_c = poly.polysub(poly.polymul(poly.polyder(numerator), denominator),
+                                poly.polymul(numerator, poly.polyder(denominator)))  # fmt: skip
+    stationary_d_c = poly.polyder(stationary_c)
+
+    def stationary(v):
+        return poly.polyval(v, stationary_c)
+
+    def stationary_d(v):
+        return poly.polyval(v, stationary_d_c)
+
     peaks = []
-    for root in stationary.roots():
+    for root in poly.polyroots(stationary_c):
         if abs(root.imag) > 1e-6 * max(1.0, abs(root.real)) or root.real <= 0:
             continue
         s = root.real

@@ -8,11 +8,13 @@ which the linear AFC has the same height at both: first in ``rbar`` with
 """
 
 import dataclasses
+from types import SimpleNamespace
 
 import numpy as np
 from scipy.optimize import brentq
 
 from ..system import validation
+from ..system.params import field_info
 from .linear import linear_amplitude
 
 __all__ = [
@@ -68,11 +70,20 @@ def fixed_point_heights(params, name, values):
         Carrier amplitudes at omega1 and omega2, m (the curves A1, A2 of Figs. 2 and 3).
     """
     validation.choice("name", name, [field.name for field in dataclasses.fields(params)])
-    heights = []
-    for value in np.atleast_1d(values):
-        p = dataclasses.replace(params, **{name: float(value)})
-        heights.append(linear_amplitude(p, np.array(fixed_point_frequencies(p))))
-    return np.array(heights, dtype=float).reshape(-1, 2)  # (0, 2) for no values
+    values = np.atleast_1d(values)
+    if name in ("omega0", "nu") or not values.size:  # the fixed frequencies move too
+        heights = []
+        for value in values:
+            p = dataclasses.replace(params, **{name: float(value)})
+            heights.append(linear_amplitude(p, np.array(fixed_point_frequencies(p))))
+        return np.array(heights, dtype=float).reshape(-1, 2)  # (0, 2) for no values
+    # the closed form is elementwise in every parameter: all values at once, each checked
+    # as Params checks it
+    info = field_info(name, type(params))
+    checked = np.array([info.check(float(value), "Params") for value in values])
+    fields = dataclasses.asdict(params) | {name: checked[:, None]}
+    omega = np.array(fixed_point_frequencies(params))
+    return np.asarray(linear_amplitude(SimpleNamespace(**fields), omega), dtype=float)
 
 
 def fixed_point_band(params, margins=(1.0, 1.0), include=()):
@@ -113,9 +124,22 @@ def fixed_point_band(params, margins=(1.0, 1.0), include=()):
     return max(low, 0.1 * omega1), high
 
 
+def _height_difference(params, name):
+    """A1 - A2 (m) as a function of an array of values of the field ``name``."""
+
+    def difference(values):
+        heights = fixed_point_heights(params, name, values)
+        return np.subtract(heights[:, 0], heights[:, 1])
+
+    return difference
+
+
 def _roots_on_grid(function, grid):
-    """All sign changes of ``function`` on ``grid``, each refined by Brent's method."""
-    values = np.array([function(v) for v in grid])
+    """All sign changes of ``function`` on ``grid``, each refined by Brent's method.
+
+    ``function`` takes an array of values and returns one number per value.
+    """
+    values = np.asarray(function(grid), dtype=float)
     roots = []
     for i in np.flatnonzero(np.sign(values[:-1]) * np.sign(values[1:]) <= 0):
         a, b = grid[i], grid[i + 1]
@@ -124,7 +148,8 @@ def _roots_on_grid(function, grid):
         elif values[i + 1] == 0:
             roots.append(b)
         else:
-            roots.append(brentq(function, a, b, xtol=1e-14, rtol=1e-13))
+            roots.append(brentq(lambda v: float(function(np.array([v]))[0]), a, b,
+                                xtol=1e-14, rtol=1e-13))  # fmt: skip
     return sorted(set(roots))
 
 
@@ -155,9 +180,7 @@ def equal_height_rbar(params, n_eta=None):
     base = dataclasses.replace(params, n_eta=n_eta)
     scale = base.g / (1.4 * base.omega0**2)
     grid = scale * np.geomspace(1e-3, 1e3, 601)
-    roots = _roots_on_grid(
-        lambda rbar: np.subtract(*fixed_point_heights(base, "rbar", rbar)[0]), grid
-    )
+    roots = _roots_on_grid(_height_difference(base, "rbar"), grid)
     if not roots:
         raise ValueError(f"no rbar with equal heights at omega1, omega2 for n_eta = {n_eta}")
     classical = scale * (1 + base.nu) ** 2
@@ -184,9 +207,7 @@ def equal_height_n_eta(params, rbar=None):
     rbar = params.rbar if rbar is None else rbar
     base = dataclasses.replace(params, rbar=rbar)
     grid = base.omega0 * np.geomspace(1e-6, 1e3, 1801)
-    roots = _roots_on_grid(
-        lambda n_eta: np.subtract(*fixed_point_heights(base, "n_eta", n_eta)[0]), grid
-    )
+    roots = _roots_on_grid(_height_difference(base, "n_eta"), grid)
     return np.array(roots, dtype=float)
 
 
