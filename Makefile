@@ -38,7 +38,8 @@ $(ENV_STAMP): environment.txt
 $(PKG_STAMP): $(ENV_STAMP) pyproject.toml
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
 		--no-build-isolation -e .
-	$(BIN)/python -m bva_lib.solvers.dop853  # the compiled integrator, into Numba's cache
+	# the compiled integrator and harmonic balance, into Numba's cache
+	$(BIN)/python -c "from bva_lib.solvers.dop853 import compile_now; compile_now()"
 	touch $@
 
 venv: $(PKG_STAMP)

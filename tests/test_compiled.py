@@ -187,7 +187,8 @@ def test_a_changed_kernel_source_removes_the_integrator_s_cached_code(tmp_path):
     source, cache = tmp_path / "kernels.py", tmp_path / "__pycache__"
     source.write_text("x = 1\n")
     cache.mkdir()
-    compiled = [cache / "dop853._run-138.py311.nbi", cache / "dop853._run-138.py311.1.nbc"]
+    compiled = [cache / "dop853._run-138.py311.nbi", cache / "dop853._run-138.py311.1.nbc",
+                cache / "continuation._follow-249.py311.nbi"]  # fmt: skip
     other = cache / "kernels.derivatives-80.py311.nbi"
     for path in [*compiled, other]:
         path.write_text("")
@@ -311,3 +312,153 @@ def test_the_compiled_balance_is_the_generic_one(params):
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
     np.testing.assert_allclose(hb.residual_batch(stack, frequencies), generic[0], rtol=1e-12,
                                atol=1e-12 * np.max(np.abs(generic[0])))  # fmt: skip
+
+
+def _orbit_stack(params, harmonics=7, size=4, seed=16):
+    from bva_lib.studies.response import BallHarmonicBalance
+
+    hb = BallHarmonicBalance(params, harmonics=harmonics)
+    omega = 1.2 * params.omega0
+    z = hb.solve(omega, hb.linear_guess(omega)).x
+    rng = np.random.default_rng(seed)
+    stack = z + 0.2 * rng.normal(size=(size, hb.size)) * np.max(np.abs(z))
+    frequencies = rng.uniform(0.7, 1.6, size) * params.omega0
+    times = rng.uniform(0.0, 10.0, (size, 9))
+    return hb, stack, frequencies, times
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER])
+def test_the_compiled_signals_and_floquet_generator_are_the_generic_ones(params):
+    # the Fourier synthesis at phases of each orbit and the variational generator, compiled,
+    # against HarmonicBalance's basis matrices and its NumPy generator from the partials
+    from bva_lib.solvers.harmonic_balance import HarmonicBalance, fourier_signals
+
+    hb, stack, frequencies, times = _orbit_stack(params)
+    phase = frequencies[:, None] * times
+    compiled = fourier_signals(hb.coefficients(stack), frequencies, phase)
+    generic = HarmonicBalance.signals_batch(hb, stack, frequencies, phase)
+    for got, want in zip(compiled, generic, strict=True):
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+    got = hb.variational_generator_batch(stack, frequencies)(times)
+    want = HarmonicBalance.variational_generator_batch(hb, stack, frequencies)(times)
+    assert got.shape == want.shape == (4, 9, 4, 4)
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+
+
+@pytest.mark.parametrize("params", [PAPER, MAST], ids=["fixed-in-y", "mast"])
+def test_the_out_of_plane_generator_is_the_linearised_spatial_model(params):
+    hb, stack, frequencies, times = _orbit_stack(params)
+    got = hb.out_of_plane_generator(stack, frequencies)(times)
+    phase = frequencies[:, None] * times
+    (_, e), (_, ed), (xdd, _) = hb.signals_batch(stack, frequencies, phase)
+    mass, damping, stiffness = spatial.out_of_plane_matrices(params, e, ed, xdd)
+    m = mass.shape[-1]
+    assert got.shape == (4, 9, 2 * m, 2 * m)
+    np.testing.assert_allclose(got[..., :m, m:], np.broadcast_to(np.eye(m), (4, 9, m, m)))
+    # M q'' = -K q - C q'
+    for block, matrix in ((got[..., m:, :m], stiffness), (got[..., m:, m:], damping)):
+        np.testing.assert_allclose(mass @ block, -matrix, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("params", [PAPER, MAST], ids=["fixed-in-y", "mast"])
+def test_the_compiled_monodromy_is_the_numpy_product(params):
+    from bva_lib.solvers.floquet import expm_stack, magnus_product, monodromy_batch
+
+    hb, stack, frequencies, _ = _orbit_stack(params)
+    periods = 2 * np.pi / frequencies
+    for generator in (hb.variational_generator_batch(stack, frequencies),
+                      hb.out_of_plane_generator(stack, frequencies)):  # fmt: skip
+        compiled = monodromy_batch(generator, periods, 16)
+        numpy_route = monodromy_batch(generator, periods, 16, compiled=False)
+        np.testing.assert_allclose(compiled, numpy_route, rtol=1e-12,
+                                   atol=1e-12 * np.max(np.abs(numpy_route)))  # fmt: skip
+    # one step: the exponential of a large matrix (scaled and squared), against expm_stack
+    rng = np.random.default_rng(17)
+    a = rng.normal(scale=3.0, size=(3, 1, 4, 4))
+    h = np.array([0.5, 1.0, 2.0])
+    np.testing.assert_allclose(magnus_product(a, a, h), expm_stack(h[:, None, None] * a[:, 0]),
+                               rtol=1e-12, atol=1e-12)  # fmt: skip
+
+
+@pytest.mark.parametrize(("params", "changes", "max_iter"),
+                         [(PAPER, None, 10), (OTHER, None, 10),
+                          (PAPER, {"f0_g": 0.05, "n_eta": 0.05}, 10), (PAPER, None, 2)],
+                         ids=["paper", "other", "folded", "min-step"])  # fmt: skip
+def test_the_compiled_continuation_takes_the_python_loop_s_steps(params, changes, max_iter):
+    # the same points, tangents and ending as the loop in Python, through folds (a lightly
+    # damped ball at a large force) and where the corrector fails down to the smallest step
+    # (two iterations)
+    from bva_lib.studies.response import BallHarmonicBalance, branch
+
+    if changes is not None:
+        params = bva_lib.system_from(changes, base=params)
+    hb = BallHarmonicBalance(params)
+    low, high = 0.7 * params.omega0, 1.4 * params.omega0
+    least = 1e-2 if max_iter == 2 else 1e-5  # the smallest step
+    fast = branch(hb, low, high, describe=False, max_iter=max_iter, min_step=least)
+    slow = branch(hb, low, high, describe=False, max_iter=max_iter, min_step=least,
+                  compiled=False)  # fmt: skip
+    assert fast.status == slow.status and fast.message == slow.message
+    assert len(fast.omega) == len(slow.omega) > (0 if max_iter == 2 else 5)
+    np.testing.assert_allclose(fast.omega, slow.omega, rtol=1e-11, atol=0)
+    np.testing.assert_allclose(fast.z, slow.z, rtol=0, atol=1e-11 * np.max(np.abs(slow.z)))
+    np.testing.assert_allclose(fast.tangents, slow.tangents, rtol=0, atol=1e-10)
+    if changes is not None:
+        assert len(fast.folds) >= 2  # the curve turned back and on
+    if max_iter == 2:
+        assert fast.status == "min_step"
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER])
+def test_the_compiled_orbit_extremes_are_the_numpy_description(params):
+    # the extremes an orbit is read for, from one compiled pass, against the signals of
+    # the generic harmonic balance, contact_forces, required_friction and the NumPy
+    # refinement of a sampled minimum; random orbits inside and outside the domain
+    from bva_lib.solvers.harmonic_balance import HarmonicBalance
+    from bva_lib.studies.response import _refined_min
+    from bva_lib.system.contact import required_friction
+
+    hb, stack, frequencies, _ = _orbit_stack(params, size=12, seed=18)
+    stack[6:] *= 6.0  # large swings: over the equator or detached
+    phases = np.broadcast_to(hb.fine_tau, (12, hb.fine_tau.size))
+    (x, e), (xd, ed), (xdd, edd) = HarmonicBalance.signals_batch(hb, stack, frequencies, phases)
+    normal, _ = model.contact_forces(params, (x, e), (xd, ed), (xdd, edd))
+    eta_max = np.max(np.abs(e), axis=1)
+    normal_min = _refined_min(normal)
+    valid = (eta_max < np.pi / 2) & (normal_min > 0)
+    with np.errstate(invalid="ignore"):
+        mu = required_friction(params, e, ed, edd)
+    mu_max = np.where(valid, -_refined_min(-np.where(valid[:, None], mu, 0.0)), np.nan)
+    want = np.column_stack([-_refined_min(-x), _refined_min(x), -_refined_min(-e),
+                            _refined_min(e), eta_max, normal_min, mu_max])  # fmt: skip
+    got = kernels.orbit_extremes(hb._constants, hb.coefficients(stack), frequencies,
+                                 hb.fine_tau.size)  # fmt: skip
+    assert valid.any() and not valid.all()
+    np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-12)
+    orbits = hb.orbits(stack, frequencies)
+    assert [o.valid for o in orbits] == list(valid)
+    np.testing.assert_allclose([o.x_amplitude for o in orbits],
+                               (want[:, 0] - want[:, 1]) / 2, rtol=1e-11)  # fmt: skip
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER])
+def test_the_compiled_newton_takes_newton_batch_s_steps(params):
+    # the ball's harmonic balance is solved in one compiled loop; the generic solve_batch
+    # runs newton_batch on the same residual: the same iterations, statuses and messages
+    from bva_lib.solvers.harmonic_balance import HarmonicBalance
+
+    hb, stack, frequencies, _ = _orbit_stack(params, size=6, seed=19)
+    starts = np.array([hb.linear_guess(w) for w in frequencies])
+    starts[-1] = np.nan  # a start that is not finite: the residual is not
+    for max_iter in (30, 1):
+        fast = hb.solve_batch(frequencies, starts, max_iter=max_iter)
+        slow = HarmonicBalance.solve_batch(hb, frequencies, starts, max_iter=max_iter)
+        assert [r.status for r in fast] == [r.status for r in slow]
+        assert [r.message for r in fast] == [r.message for r in slow]
+        assert [r.iterations for r in fast] == [r.iterations for r in slow]
+        for a, b in zip(fast, slow, strict=True):
+            np.testing.assert_allclose(
+                a.x, b.x, rtol=0, atol=1e-12 * max(1.0, np.max(np.abs(np.nan_to_num(b.x))))
+            )
+        statuses = {r.status for r in fast}
+        assert statuses == {"converged" if max_iter == 30 else "max_iter", "not_finite"}

@@ -6,16 +6,27 @@ predicts along the unit tangent of the solution curve and corrects by Newton's
 method on the residual bordered by the arclength condition, so the curve is
 followed through folds (turning points in lam). The shape of NLvib's
 ``solve_and_continue``: the residual and the path following are separate.
+
+The rolling ball's harmonic balance, whose residual Numba compiles
+(:func:`bva_lib.system.kernels.rolling_arclength_residual`), is followed by the same steps
+in one compiled loop (``kernel_data``); the loop in Python is the second route a test
+compares it with. Numba notices a change to this file but not to the kernels compiled
+into the loop: :func:`bva_lib.solvers.dop853.forget_stale_compilations` removes this
+module's cached code with the integrator's.
 """
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
 
+from ..system import kernels
+from .dop853 import forget_stale_compilations
 from .newton import newton
 
 __all__ = ["Branch", "continuation"]
+
+forget_stale_compilations()  # before Numba loads this module's cached loop
 
 COMPLETED, MIN_STEP, MAX_POINTS = "completed", "min_step", "max_points"
 START_FAILED = "start_failed"
@@ -69,7 +80,8 @@ class Branch:
 
 
 def continuation(fun, z0, lam_start, lam_stop, *, step=0.01, max_step=0.2, min_step=1e-5,
-                 max_points=5000, tol=1e-9, max_iter=10, start_tol=1e-12):  # fmt: skip
+                 max_points=5000, tol=1e-9, max_iter=10, start_tol=1e-12,
+                 kernel_data=None):  # fmt: skip
     """Follow the solutions of R(z, lam) = 0 from ``lam_start`` until lam passes ``lam_stop``.
 
     Parameters
@@ -91,6 +103,10 @@ def continuation(fun, z0, lam_start, lam_stop, *, step=0.01, max_step=0.2, min_s
         Corrector iterations per step.
     start_tol : float
         Tolerance on the largest residual of the starting Newton solve.
+    kernel_data : tuple, optional
+        When ``fun`` is the rolling ball's harmonic balance: the ``data`` of its compiled
+        residual (:func:`bva_lib.system.kernels.rolling_arclength_residual`). The curve is
+        then followed (after the starting solve) by the same steps in one compiled loop.
 
     Returns
     -------
@@ -115,6 +131,24 @@ def continuation(fun, z0, lam_start, lam_stop, *, step=0.01, max_step=0.2, min_s
     seed = np.zeros(len(u))
     seed[-1] = direction
     tangent = _tangent(jacobian, seed)
+    if kernel_data is not None:
+        points, tangents, code, _ = _follow(kernel_data, u, tangent, float(lam_stop),
+                                            direction, step, max_step, min_step,
+                                            int(max_points), tol, int(max_iter))  # fmt: skip
+        status, u = (COMPLETED, MIN_STEP, MAX_POINTS)[code], points[-1]
+        if status == COMPLETED:
+            message = f"completed: {len(points)} points to {u[-1]:.6g}"
+        elif status == MIN_STEP:
+            message = (
+                f"the corrector did not converge with the step at its minimum {min_step:g} "
+                f"at parameter {u[-1]:.6g}: the curve could not be followed further"
+            )
+        else:
+            message = (
+                f"stopped after {max_points} points at parameter {u[-1]:.6g} before reaching "
+                f"{lam_stop:.6g}"
+            )
+        return Branch(points, tangents, status, message)
     points, tangents = [u], [tangent]
     h = step
     status = MAX_POINTS
@@ -164,13 +198,17 @@ def _correct(fun, predicted, tangent, tol, max_iter):
     of the last iteration (reused for the next tangent).
     """
     u = predicted.copy()
+    n = len(u)
+    A, b = np.empty((n, n)), np.empty(n)  # the bordered system, filled in place
+    A[-1] = tangent
     for iteration in range(1, max_iter + 1):
         R, jacobian = fun(u, True)
-        A = np.vstack([jacobian, tangent[None, :]])
-        b = np.append(-R, -tangent @ (u - predicted))
+        A[:-1] = jacobian
+        np.negative(R, out=b[:-1])
+        b[-1] = -tangent @ (u - predicted)
         try:
-            step = lu_solve(lu_factor(A, check_finite=False), b, check_finite=False)
-        except (np.linalg.LinAlgError, ValueError):
+            step = np.linalg.solve(A, b)
+        except np.linalg.LinAlgError:
             return None, iteration, None
         if not np.all(np.isfinite(step)):
             return None, iteration, None
@@ -178,3 +216,67 @@ def _correct(fun, predicted, tangent, tol, max_iter):
         if np.max(np.abs(step)) < tol * max(1.0, np.max(np.abs(u))):
             return u, iteration, jacobian
     return None, max_iter, None
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _compiled_tangent(jacobian, previous, bordered, rhs):
+    bordered[:-1] = jacobian
+    bordered[-1] = previous
+    rhs[:] = 0.0
+    rhs[-1] = 1.0
+    v = np.linalg.solve(bordered, rhs)
+    return v / np.linalg.norm(v)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _compiled_correct(data, predicted, tangent, tol, max_iter, R, J, A, b):
+    # :func:`_correct`, compiled: (u or None as a flag, iterations); J keeps the Jacobian
+    # of the last iteration
+    u = predicted.copy()
+    A[-1] = tangent
+    for iteration in range(1, max_iter + 1):
+        kernels.rolling_arclength_residual(data, u, R, J)
+        A[:-1] = J
+        b[:-1] = -R
+        b[-1] = -(tangent @ (u - predicted))
+        try:
+            step = np.linalg.solve(A, b)
+        except Exception:  # singular
+            return False, u, iteration
+        if not np.all(np.isfinite(step)):
+            return False, u, iteration
+        u += step
+        if np.max(np.abs(step)) < tol * max(1.0, np.max(np.abs(u))):
+            return True, u, iteration
+    return False, u, max_iter
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _follow(data, u, tangent, lam_stop, direction, step, max_step, min_step, max_points, tol,
+            max_iter):  # fmt: skip
+    """The stepping loop of :func:`continuation`, compiled; returns the points, the
+    tangents, the status (0 completed, 1 min_step, 2 max_points) and the last step."""
+    n = u.size
+    points, tangents = np.empty((max_points, n)), np.empty((max_points, n))
+    points[0], tangents[0] = u, tangent
+    count, h, code = 1, step, 2
+    R, J = np.empty(n - 1), np.empty((n - 1, n))
+    A, b, bordered, rhs = np.empty((n, n)), np.empty(n), np.empty((n, n)), np.empty(n)
+    while count < max_points:
+        converged, corrected, iterations = _compiled_correct(
+            data, u + h * tangent, tangent, tol, max_iter, R, J, A, b
+        )
+        if not converged:
+            h /= 2
+            if h < min_step:
+                code = 1
+                break
+            continue
+        u, tangent = corrected, _compiled_tangent(J, tangent, bordered, rhs)
+        points[count], tangents[count] = u, tangent
+        count += 1
+        h = min(max_step, h * (2.0 if iterations <= 2 else 1.3 if iterations <= 4 else 0.6))
+        if direction * (u[-1] - lam_stop) > 0:
+            code = 0
+            break
+    return points[:count].copy(), tangents[:count].copy(), code, h

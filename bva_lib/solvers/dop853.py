@@ -37,9 +37,13 @@ __all__ = ["run", "Run", "EVENTS", "compile_now", "forget_stale_compilations", "
 
 COMPLETED_CODE, EVENT_CODE, FAILED_CODE = 0, 1, -1
 
+# the modules of this folder whose compiled code calls the kernels
+COMPILED_WITH_KERNELS = ("dop853", "continuation", "newton")
+
 
 def forget_stale_compilations(folder=None, sources=None):
-    """Remove the integrator's cached compilations if the kernels' source changed.
+    """Remove the cached compilations of the integrator (and of the compiled continuation and
+    Newton loops) if the kernels' source changed.
 
     Parameters
     ----------
@@ -63,8 +67,9 @@ def forget_stale_compilations(folder=None, sources=None):
     except OSError:
         pass
     try:
-        for path in folder.glob("dop853.*.nb[ic]"):
-            path.unlink(missing_ok=True)
+        for module in COMPILED_WITH_KERNELS:
+            for path in folder.glob(f"{module}.*.nb[ic]"):
+                path.unlink(missing_ok=True)
         folder.mkdir(parents=True, exist_ok=True)
         stamp.write_text(digest)
     except OSError:  # a read-only installation: Numba cannot cache there either
@@ -461,14 +466,13 @@ def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
 
 def compile_now():
     """Compile the integrator and its kernels into Numba's on-disk cache (a few seconds
-    once; every later process loads them). ``make`` runs it when it installs the library.
+    once; every later process loads them), and the harmonic balance's compiled parts by a
+    small frequency response. ``make`` runs it when it installs the library.
     """
+    from ..studies.response import frequency_response
     from ..system.kernels import ROLLING, parameters
     from ..system.params import PAPER
 
     run(ROLLING, parameters(PAPER, 1.3), 2, (0.0, 1.0), np.zeros(4), rtol=1e-8, atol=1e-10,
         t_eval=np.array([0.5]))  # fmt: skip
-
-
-if __name__ == "__main__":
-    compile_now()
+    frequency_response(PAPER, [1.2, 1.3], check_from_rest=False)

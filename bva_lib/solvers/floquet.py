@@ -8,10 +8,16 @@ points per step::
 
 and the multipliers are its eigenvalues; the periodic orbit the system was
 linearised about is asymptotically stable when all lie inside the unit circle.
+
+The steps' exponentials and their product are computed by one compiled loop
+(:func:`magnus_product`); :func:`expm_stack` and a pairwise product in NumPy are the
+second route a test compares it with (``monodromy_batch(..., compiled=False)``).
 """
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 __all__ = [
@@ -21,10 +27,15 @@ __all__ = [
     "floquet",
     "floquet_batch",
     "expm_stack",
+    "magnus_product",
 ]
 
+# Taylor terms of the exponentials; each step's matrix is scaled to a row-sum norm of at
+# most EXPM_NORM first
+EXPM_TERMS, EXPM_NORM = 12, 0.25
 
-def expm_stack(a, terms=12):
+
+def expm_stack(a, terms=EXPM_TERMS):
     """Matrix exponentials of a stack of small matrices, by scaling, Taylor series and squaring.
 
     Each matrix is scaled by 2^-s so that its row-sum norm is at most 1/4, the
@@ -48,8 +59,8 @@ def expm_stack(a, terms=12):
     a = np.asarray(a, dtype=float)
     norm = np.abs(a).sum(axis=-1).max(axis=-1, initial=0.0)  # per matrix
     with np.errstate(divide="ignore", invalid="ignore"):
-        squarings = np.where(np.isfinite(norm) & (norm > 0.25),
-                             np.ceil(np.log2(norm / 0.25)), 0).astype(int)  # fmt: skip
+        squarings = np.where(np.isfinite(norm) & (norm > EXPM_NORM),
+                             np.ceil(np.log2(norm / EXPM_NORM)), 0).astype(int)  # fmt: skip
     a = a / (2.0**squarings)[..., None, None]
     eye = np.eye(a.shape[-1])
     result = np.broadcast_to(eye, a.shape).copy()
@@ -58,6 +69,92 @@ def expm_stack(a, terms=12):
     for done in range(int(squarings.max(initial=0))):
         result = np.where((squarings > done)[..., None, None], result @ result, result)
     return result
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _matmul(a, b, out):
+    m = a.shape[0]
+    for i in range(m):
+        for j in range(m):
+            total = 0.0
+            for k in range(m):
+                total += a[i, k] * b[k, j]
+            out[i, j] = total
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _magnus_product(a1, a2, h, terms, out):
+    b, steps, m = a1.shape[0], a1.shape[1], a1.shape[2]
+    root3 = math.sqrt(3.0)
+    step, left, right = np.empty((m, m)), np.empty((m, m)), np.empty((m, m))
+    power, phi = np.empty((m, m)), np.empty((m, m))
+    for i in range(b):
+        phi[:] = 0.0
+        for j in range(m):
+            phi[j, j] = 1.0
+        for k in range(steps):
+            # Omega = h/2 (A1 + A2) + sqrt(3) h^2 / 12 [A2, A1]
+            _matmul(a2[i, k], a1[i, k], left)
+            _matmul(a1[i, k], a2[i, k], right)
+            norm = 0.0
+            half, twelfth = h[i] / 2, root3 * h[i] ** 2 / 12
+            for r in range(m):
+                row = 0.0
+                for c in range(m):
+                    commutator = left[r, c] - right[r, c]
+                    step[r, c] = half * (a1[i, k, r, c] + a2[i, k, r, c]) + twelfth * commutator
+                    row += abs(step[r, c])
+                norm = max(norm, row)
+            squarings = 0
+            if math.isfinite(norm) and norm > EXPM_NORM:
+                squarings = int(math.ceil(math.log2(norm / EXPM_NORM)))
+            scale = 2.0**squarings
+            for r in range(m):
+                for c in range(m):
+                    step[r, c] /= scale
+            # Horner: I + a/1 (I + a/2 (I + ...))
+            power[:] = 0.0
+            for j in range(m):
+                power[j, j] = 1.0
+            for t in range(terms, 0, -1):
+                _matmul(step, power, left)
+                for r in range(m):
+                    for c in range(m):
+                        power[r, c] = left[r, c] / t + (1.0 if r == c else 0.0)
+            for _ in range(squarings):
+                _matmul(power, power, left)
+                power[:] = left
+            _matmul(power, phi, left)  # later steps on the left
+            phi[:] = left
+        out[i] = phi
+
+
+def magnus_product(a1, a2, h, terms=EXPM_TERMS):
+    """The ordered product of the Magnus steps' exponentials, compiled.
+
+    For each system i, the product over its steps k (later steps on the left) of
+    ``expm(h/2 (A1 + A2) + sqrt(3) h^2 / 12 [A2, A1])``, each exponential by the
+    algorithm of :func:`expm_stack` (scaling, ``terms`` Taylor terms, squaring).
+
+    Parameters
+    ----------
+    a1, a2 : ndarray, shape (b, steps, m, m)
+        The generator at the two Gauss points of every step, 1/s.
+    h : ndarray, shape (b,)
+        The step of each system, s.
+    terms : int
+        Taylor terms.
+
+    Returns
+    -------
+    ndarray, shape (b, m, m)
+    """
+    a1 = np.ascontiguousarray(a1, dtype=float)
+    a2 = np.ascontiguousarray(a2, dtype=float)
+    h = np.ascontiguousarray(h, dtype=float).reshape(-1)
+    out = np.empty((a1.shape[0], a1.shape[2], a1.shape[3]))
+    _magnus_product(a1, a2, h, int(terms), out)
+    return out
 
 
 @dataclass(frozen=True)
@@ -107,7 +204,7 @@ def monodromy(generator, period, steps=64):
     return monodromy_batch(lambda t: generator(t[0])[None], [period], steps)[0]
 
 
-def monodromy_batch(generator, period, steps=64):
+def monodromy_batch(generator, period, steps=64, *, compiled=True):
     """:func:`monodromy` of b systems at once, each over its own period.
 
     Parameters
@@ -119,6 +216,10 @@ def monodromy_batch(generator, period, steps=64):
         The periods, s.
     steps : int
         Magnus steps per period.
+    compiled : bool
+        Take the compiled product (:func:`magnus_product`, default); without, the
+        exponentials by :func:`expm_stack` and their product pairwise in NumPy (the
+        route a test compares it with).
 
     Returns
     -------
@@ -128,6 +229,8 @@ def monodromy_batch(generator, period, steps=64):
     mid = h * (np.arange(steps) + 0.5)
     offset = h / (2 * np.sqrt(3))
     a1, a2 = generator(mid - offset), generator(mid + offset)
+    if compiled:
+        return magnus_product(a1, a2, h[:, 0])
     commutator = a2 @ a1 - a1 @ a2
     h = h[:, :, None, None]
     factors = expm_stack(h / 2 * (a1 + a2) + np.sqrt(3) * h**2 / 12 * commutator)

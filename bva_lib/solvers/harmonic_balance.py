@@ -13,13 +13,85 @@ derivatives, and the generator of the variational equation for Floquet
 stability. Newton's method (:mod:`~bva_lib.solvers.newton`) and continuation
 (:mod:`~bva_lib.solvers.continuation`) then work on R; the NLvib toolbox
 separates its residual from its path following the same way.
+
+The signals at phases of their own for each orbit (the Floquet generators', the
+descriptions') are summed by a compiled loop (:func:`fourier_signals`); the basis
+matrices of :meth:`HarmonicBalance.basis` are the second route a test compares it with.
 """
 
+import functools
+import math
+
+import numba
 import numpy as np
 
 from .newton import newton_batch
 
-__all__ = ["HarmonicBalance"]
+__all__ = ["HarmonicBalance", "fourier_signals"]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _fourier_signals(c, omega, phase, q, qd, qdd):
+    n_orbits, n_dof, nc = c.shape
+    for b in range(n_orbits):
+        w = omega[b]
+        for k in range(phase.shape[1]):
+            tau = phase[b, k]
+            cos_1, sin_1 = math.cos(tau), math.sin(tau)
+            for v in range(n_dof):
+                q[v, b, k], qd[v, b, k], qdd[v, b, k] = c[b, v, 0], 0.0, 0.0
+            cos_j, sin_j = 1.0, 0.0
+            for j in range(1, (nc - 1) // 2 + 1):
+                # cos j tau, sin j tau by the angle-addition formulas
+                cos_j, sin_j = cos_j * cos_1 - sin_j * sin_1, sin_j * cos_1 + cos_j * sin_1
+                for v in range(n_dof):
+                    a, s = c[b, v, 2 * j - 1], c[b, v, 2 * j]
+                    q[v, b, k] += a * cos_j + s * sin_j
+                    qd[v, b, k] += w * j * (s * cos_j - a * sin_j)
+                    qdd[v, b, k] -= w * w * j * j * (a * cos_j + s * sin_j)
+
+
+def fourier_signals(c, omega, phase):
+    """Truncated Fourier series and their time derivatives at phases of each orbit, compiled.
+
+    Parameters
+    ----------
+    c : ndarray, shape (b, n, 2 H + 1)
+        Coefficients, ordered 1, cos tau, sin tau, ..., cos H tau, sin H tau.
+    omega : ndarray, shape (b,)
+        Frequencies, rad/s (d/dt = omega d/dtau).
+    phase : ndarray, shape (b, k)
+        Phases tau of each orbit, rad.
+
+    Returns
+    -------
+    q, qd, qdd : ndarray, shape (n, b, k)
+    """
+    c = np.ascontiguousarray(c, dtype=float)
+    omega = np.ascontiguousarray(omega, dtype=float).reshape(-1)
+    phase = np.ascontiguousarray(np.broadcast_to(phase, (c.shape[0], np.shape(phase)[-1])),
+                                 dtype=float)  # fmt: skip
+    q, qd, qdd = (np.empty((c.shape[1],) + phase.shape) for _ in range(3))
+    _fourier_signals(c, omega, phase, q, qd, qdd)
+    return q, qd, qdd
+
+
+@functools.lru_cache(maxsize=16)
+def _fourier_matrices(harmonics, samples):
+    """The AFT phases, the basis E there, its Galerkin projection P, the phase derivative D
+    of the coefficients and the stack (E, E D, E D D), for ``harmonics`` and ``samples``."""
+    nc = 2 * harmonics + 1
+    tau = 2 * np.pi * np.arange(samples) / samples
+    k = np.arange(1, harmonics + 1)
+    basis = np.empty((samples, nc))
+    basis[:, 0] = 1.0
+    basis[:, 1::2] = np.cos(np.multiply.outer(tau, k))
+    basis[:, 2::2] = np.sin(np.multiply.outer(tau, k))
+    projection = np.linalg.pinv(basis)  # Galerkin projection onto the harmonics
+    d = np.zeros((nc, nc))
+    d[2 * k, 2 * k - 1] = -k  # d/dtau cos(k tau) = -k sin(k tau)
+    d[2 * k - 1, 2 * k] = k  # d/dtau sin(k tau) = k cos(k tau)
+    return tau, basis, projection, d, np.stack([basis, basis @ d, basis @ d @ d])
 
 
 class HarmonicBalance:
@@ -56,15 +128,9 @@ class HarmonicBalance:
         if self.N < self.nc:
             raise ValueError(f"samples must be >= 2 harmonics + 1 = {self.nc}, got {self.N}")
         self.scale = float(scale)
-        self.tau = 2 * np.pi * np.arange(self.N) / self.N
-        self.E = self.basis(self.tau)
-        self.P = np.linalg.pinv(self.E)  # Galerkin projection onto the harmonics
-        k = np.arange(1, self.H + 1)
-        d = np.zeros((self.nc, self.nc))
-        d[2 * k, 2 * k - 1] = -k  # d/dtau cos(k tau) = -k sin(k tau)
-        d[2 * k - 1, 2 * k] = k  # d/dtau sin(k tau) = k cos(k tau)
-        self.D = d
-        self._stack = np.stack([self.E, self.E @ d, self.E @ d @ d])
+        # the same for every system with these harmonics and phases: computed once, copied
+        matrices = _fourier_matrices(self.H, self.N)
+        self.tau, self.E, self.P, self.D, self._stack = (m.copy() for m in matrices)
 
     @property
     def size(self):

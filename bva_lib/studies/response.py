@@ -17,13 +17,14 @@ import math
 from dataclasses import dataclass
 from types import SimpleNamespace
 
+import numba
 import numpy as np
 
 from ..solvers.continuation import continuation as follow
 from ..solvers.floquet import floquet, floquet_batch
-from ..solvers.harmonic_balance import HarmonicBalance
-from ..system import kernels, model, spatial, validation
-from ..system.contact import required_friction
+from ..solvers.harmonic_balance import HarmonicBalance, fourier_signals
+from ..solvers.newton import rolling_newton_batch
+from ..system import kernels, spatial, validation
 from .linear import linear_response
 
 __all__ = [
@@ -111,6 +112,14 @@ class BallHarmonicBalance(HarmonicBalance):
     :func:`bva_lib.system.model.residual` and :func:`~bva_lib.system.model.residual_partials`
     with the forcing written in the phase tau = omega t, computed by their compiled kernel
     (:func:`bva_lib.system.kernels.rolling_residual`, a test checks that they agree).
+    Everything done per orbit runs compiled, each piece checked against the generic NumPy
+    route of :class:`~bva_lib.solvers.harmonic_balance.HarmonicBalance` by a test: the
+    projected residual and Jacobian (:func:`~bva_lib.system.kernels.rolling_balance`),
+    Newton's method (:func:`~bva_lib.solvers.newton.rolling_newton_batch`), the
+    continuation (:func:`branch`), the description of an orbit
+    (:func:`~bva_lib.system.kernels.orbit_extremes`) and the Floquet generator and
+    monodromy product (:func:`~bva_lib.system.kernels.rolling_generator`,
+    :func:`~bva_lib.solvers.floquet.magnus_product`).
 
     Parameters
     ----------
@@ -160,6 +169,13 @@ class BallHarmonicBalance(HarmonicBalance):
         return kernels.rolling_balance(self._constants, self.tau, self._bases,
                                        self._projection, z, omega, jacobian)  # fmt: skip
 
+    def solve_batch(self, omega, z0, tol=1e-12, max_iter=30):
+        """:meth:`~bva_lib.solvers.harmonic_balance.HarmonicBalance.solve_batch` in one compiled
+        loop (:func:`bva_lib.solvers.newton.rolling_newton_batch`, the same steps)."""
+        data = (self._constants, self.tau, *self._bases, self._projection)
+        return rolling_newton_batch(data, omega, np.asarray(z0, dtype=float),
+                                    tol=tol * self.scale, max_iter=max_iter)  # fmt: skip
+
     def linear_guess(self, omega):
         """Coefficients of the linearised steady state (a good start far from folds)."""
         x_amp, eta_amp = linear_response(self.params, omega)
@@ -175,6 +191,20 @@ class BallHarmonicBalance(HarmonicBalance):
                          self.magnus_steps)  # fmt: skip
         return result.multipliers
 
+    def variational_generator_batch(self, z, omega):
+        """:meth:`~bva_lib.solvers.harmonic_balance.HarmonicBalance.variational_generator_batch`,
+        compiled (:func:`~bva_lib.solvers.harmonic_balance.fourier_signals` and
+        :func:`bva_lib.system.kernels.rolling_generator`, the same quantities)."""
+        omega = np.asarray(omega, dtype=float)
+        c = self.coefficients(np.asarray(z, dtype=float).reshape(-1, self.size))
+
+        def generator(t):
+            phase = omega[:, None] * np.asarray(t, dtype=float)
+            q, qd, qdd = fourier_signals(c, omega, phase)
+            return kernels.rolling_generator(self._constants, phase, q, qd, qdd)
+
+        return generator
+
     def out_of_plane_generator(self, z, omega):
         """Generator A(t) of the out-of-plane perturbations about the planar orbits ``z``.
 
@@ -188,13 +218,19 @@ class BallHarmonicBalance(HarmonicBalance):
             ``generator(t)``, ``t`` (b, k) in s, returns (b, k, 2m, 2m).
         """
         omega = np.asarray(omega, dtype=float)
+        c = self.coefficients(np.asarray(z, dtype=float).reshape(-1, self.size))
 
         def generator(t):
             phase = omega[:, None] * np.asarray(t, dtype=float)
-            (_, e), (_, ed), (xdd, _) = self.signals_batch(z, omega, phase)
+            (_, e), (_, ed), (xdd, _) = fourier_signals(c, omega, phase)
             mass, damping, stiffness = spatial.out_of_plane_matrices(self.params, e, ed, xdd)
             m = mass.shape[-1]
-            blocks = -np.linalg.solve(mass, np.concatenate([stiffness, damping], axis=-1))
+            right = np.concatenate([stiffness, damping], axis=-1)
+            first = mass.reshape(-1, m, m)[0]
+            if np.array_equal(mass, np.broadcast_to(first, mass.shape)):  # one mass matrix
+                blocks = -np.linalg.inv(first) @ right
+            else:
+                blocks = -np.linalg.solve(mass, right)
             a = np.zeros(phase.shape + (2 * m, 2 * m))
             a[..., :m, m:] = np.eye(m)
             a[..., m:, :] = blocks
@@ -213,21 +249,17 @@ class BallHarmonicBalance(HarmonicBalance):
         -------
         list of PeriodicOrbit
         """
-        p = self.params
         z = np.asarray(z, dtype=float).reshape(-1, self.size)
         omega = np.asarray(omega, dtype=float)
         if not len(omega):
             return []
-        (x, e), (xd, ed), (xdd, edd) = self.signals_batch(z, omega, self.fine_tau)  # (b, fine)
-        normal, _ = model.contact_forces(p, (x, e), (xd, ed), (xdd, edd))
-        eta_max = np.max(np.abs(e), axis=1)
-        normal_min = _refined_min(normal)
+        # the extremes over the fine phases, in one compiled pass
+        extremes = kernels.orbit_extremes(self._constants, self.coefficients(z), omega,
+                                          len(self.fine_tau))  # fmt: skip
+        x_max, x_min, e_max, e_min, eta_max, normal_min, mu_max = extremes.T
         valid = (eta_max < np.pi / 2) & (normal_min > 0)
-        with np.errstate(invalid="ignore"):
-            mu = required_friction(p, e, ed, edd)
-        mu_max = np.where(valid, -_refined_min(-np.where(valid[:, None], mu, 0.0)), np.nan)
-        x_amplitude = (-_refined_min(-x) - _refined_min(x)) / 2
-        eta_amplitude = (-_refined_min(-e) - _refined_min(e)) / 2
+        x_amplitude = (x_max - x_min) / 2
+        eta_amplitude = (e_max - e_min) / 2
         unknown = np.full(4, np.nan + 0j)
         stability = [SimpleNamespace(multipliers=unknown, stable=False)] * len(omega)
         if self.stability:
@@ -316,7 +348,7 @@ class ResponseBranch:
 
 
 def branch(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-5,
-           max_points=5000, describe=True, max_iter=10):  # fmt: skip
+           max_points=5000, describe=True, max_iter=10, compiled=True):  # fmt: skip
     """The periodic orbits of ``hb`` from ``omega_start`` (from the linear solution there) on.
 
     Parameters
@@ -332,6 +364,12 @@ def branch(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-
         Compute amplitudes and stability at every point (slower).
     max_iter : int
         Corrector iterations per step.
+    compiled : bool
+        Follow the curve in one compiled loop on the compiled residual
+        (:func:`bva_lib.system.kernels.rolling_arclength_residual`, default); without, in
+        Python on the residual of
+        :meth:`~bva_lib.solvers.harmonic_balance.HarmonicBalance.continuation_residual`
+        (the same steps, the route a test compares it with).
 
     Returns
     -------
@@ -346,10 +384,12 @@ def branch(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-
         R, J = hb.continuation_residual(v * scale, True)
         return R, J * scale
 
+    data = (hb._constants, hb.tau, *hb._bases, hb._projection, scale)
     curve = follow(
         scaled, hb.linear_guess(omega_start) / scale[:-1], omega_start, omega_stop,
         step=step, max_step=max_step, min_step=min_step, max_points=max_points,
         max_iter=max_iter, start_tol=1e-12 * hb.scale,
+        kernel_data=data if compiled else None,
     )  # fmt: skip
     tangents = curve.tangents * scale
     tangents /= np.linalg.norm(tangents, axis=1, keepdims=True)
@@ -494,19 +534,30 @@ def _hermite_guesses(branch, segments, omega):
     chord = np.linalg.norm(u1 - u0, axis=1)[:, None]
     t0, t1 = branch.tangents[segments] * chord, branch.tangents[segments + 1] * chord
 
-    def weights(s):
-        return 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
-
-    lo, hi = np.zeros(len(segments)), np.ones(len(segments))
-    rising = u1[:, -1] > u0[:, -1]
-    for _ in range(40):
-        mid = (lo + hi) / 2
-        h00, h10, h01, h11 = weights(mid)
-        at = h00 * u0[:, -1] + h10 * t0[:, -1] + h01 * u1[:, -1] + h11 * t1[:, -1]
-        upper = (at > omega) == rising
-        hi, lo = np.where(upper, mid, hi), np.where(upper, lo, mid)
-    h00, h10, h01, h11 = (w[:, None] for w in weights((lo + hi) / 2))
+    s = _hermite_parameters(u0[:, -1], t0[:, -1], u1[:, -1], t1[:, -1], omega)[:, None]
+    h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+    h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
     return (h00 * u0 + h10 * t0 + h01 * u1 + h11 * t1)[:, :-1]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _hermite_parameters(w0, m0, w1, m1, omega):
+    """Per segment, the s in [0, 1] where the cubic Hermite omega(s) (ends w0, w1, slopes
+    m0, m1) equals ``omega``: 40 bisections of the interval, compiled."""
+    found = np.empty(omega.size)
+    for i in range(omega.size):
+        lo, hi = 0.0, 1.0
+        rising = w1[i] > w0[i]
+        for _ in range(40):
+            mid = (lo + hi) / 2
+            at = ((2 * mid**3 - 3 * mid**2 + 1) * w0[i] + (mid**3 - 2 * mid**2 + mid) * m0[i]
+                  + (-2 * mid**3 + 3 * mid**2) * w1[i] + (mid**3 - mid**2) * m1[i])  # fmt: skip
+            if (at > omega[i]) == rising:
+                hi = mid
+            else:
+                lo = mid
+        found[i] = (lo + hi) / 2
+    return found
 
 
 def _orbits_on(hb, curve, omega, max_iter=30):

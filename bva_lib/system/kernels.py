@@ -30,7 +30,9 @@ the rolling model and its partial derivatives at many phases in one compiled cal
 (:func:`bva_lib.system.model.residual` and
 :func:`~bva_lib.system.model.residual_partials`, the same formulas), and
 :func:`rolling_balance` the whole projected residual with its Jacobian (what
-:class:`bva_lib.solvers.harmonic_balance.HarmonicBalance` computes from them with NumPy).
+:class:`bva_lib.solvers.harmonic_balance.HarmonicBalance` computes from them with NumPy),
+and :func:`rolling_generator` the generator of the variational equation for Floquet
+stability.
 """
 
 import math
@@ -42,7 +44,7 @@ from .model import SPIN_INERTIA
 
 __all__ = ["ROLLING", "STICK", "SLIP", "SPATIAL", "parameters", "spatial_parameters",
            "accelerations", "derivatives", "event_values", "rolling_residual",
-           "rolling_balance"]  # fmt: skip
+           "rolling_balance", "rolling_generator", "rolling_arclength_residual"]  # fmt: skip
 
 ROLLING, STICK, SLIP, SPATIAL = 0, 1, 2, 3
 
@@ -359,3 +361,160 @@ def rolling_balance(p, tau, bases, projection, z, omega, jacobian=False):
     dR = np.empty((b, size) if jacobian else (0, 0))
     _rolling_balance(p, tau, *bases, projection, z, omega, bool(jacobian), R, J, dR)
     return (R, J, dR) if jacobian else R
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _rolling_generator(p, phase, x, eta, xd, etad, xdd, etadd, out):
+    r = np.empty((1, 2))
+    dq, dqd, dqdd = np.empty((1, 2, 2)), np.empty((1, 2, 2)), np.empty((1, 2, 2))
+    for i in range(phase.size):
+        _residual_at(p, 0, phase[i], x[i], eta[i], xd[i], etad[i], xdd[i], etadd[i], True,
+                     r, dq, dqd, dqdd)  # fmt: skip
+        m00, m01, m10, m11 = dqdd[0, 0, 0], dqdd[0, 0, 1], dqdd[0, 1, 0], dqdd[0, 1, 1]
+        det = m00 * m11 - m01 * m10
+        out[i] = 0.0
+        out[i, 0, 2] = out[i, 1, 3] = 1.0
+        for col in range(4):  # -M^-1 [dr/dq, dr/dq']
+            b0 = dq[0, 0, col] if col < 2 else dqd[0, 0, col - 2]
+            b1 = dq[0, 1, col] if col < 2 else dqd[0, 1, col - 2]
+            out[i, 2, col] = -(m11 * b0 - m01 * b1) / det
+            out[i, 3, col] = -(m00 * b1 - m10 * b0) / det
+
+
+def rolling_generator(p, phase, q, qd, qdd):
+    """The generator A of the rolling model's variational equation at many phases, compiled.
+
+    For y = (dq, dq'), dy/dt = A y with A = [[0, I], [-M^-1 dr/dq, -M^-1 dr/dq']] and
+    M = dr/dq'', the partials of :func:`rolling_residual` (what
+    :meth:`bva_lib.solvers.harmonic_balance.HarmonicBalance.variational_generator_batch`
+    computes from them with NumPy; a test compares the two).
+
+    Parameters
+    ----------
+    p : ndarray
+        From :func:`parameters`.
+    phase : ndarray
+        Phases, of the shape of the coordinates.
+    q, qd, qdd : sequence of two ndarray
+        ``(x, eta)``, their rates and accelerations.
+
+    Returns
+    -------
+    ndarray, shape (..., 4, 4)
+    """
+    arrays = np.broadcast_arrays(phase, q[0], q[1], qd[0], qd[1], qdd[0], qdd[1])
+    shape = arrays[0].shape
+    flat = [np.array(a, dtype=float).reshape(-1) for a in arrays]
+    out = np.empty((flat[0].size, 4, 4))
+    _rolling_generator(np.asarray(p, dtype=float), *flat, out)
+    return out.reshape(shape + (4, 4))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def rolling_arclength_residual(data, v, R, J):
+    """The rolling harmonic balance as continuation follows it, compiled.
+
+    ``data`` is ``(p, tau, E, ED, EDD, P, scale)``: the arguments of
+    :func:`rolling_balance` and the scales of the unknowns u = (z, omega) (the curve is
+    followed in v = u / scale). Fills R(u) and J = [dR/dz, dR/domega] times the scales in
+    place (the ``kernel`` of :func:`bva_lib.solvers.continuation.continuation`).
+    """
+    p, tau, E, ED, EDD, P, scale = data
+    size = v.size - 1
+    u = v * scale
+    z = u[:size].copy().reshape(1, size)
+    omega = u[size:].copy()
+    Rb, Jb, dR = np.empty((1, size)), np.empty((1, size, size)), np.empty((1, size))
+    _rolling_balance(p, tau, E, ED, EDD, P, z, omega, True, Rb, Jb, dR)
+    R[:] = Rb[0]
+    for i in range(size):
+        for j in range(size):
+            J[i, j] = Jb[0, i, j] * scale[j]
+        J[i, size] = dR[0, i] * scale[size]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _refined_min(values):
+    # the smallest sample of a periodic signal, refined by a parabola through it and its
+    # neighbours (NaN if any sample is NaN, as NumPy's argmin finds a NaN first)
+    n, first = values.size, 0
+    for k in range(n):
+        if math.isnan(values[k]):
+            return math.nan
+        if values[k] < values[first]:
+            first = k
+    a, b, c = values[(first - 1) % n], values[first], values[(first + 1) % n]
+    curvature = a - 2 * b + c
+    return b - (a - c) ** 2 / (8 * curvature) if curvature > 0 else b
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _orbit_extremes(p, c, omega, samples, out):
+    n_orbits, nc = c.shape[0], c.shape[2]
+    rbar, g, two_neta = p[_RBAR], p[_G], p[_TWO_NETA_RBAR] / p[_RBAR]
+    x, e, normal, mu = np.empty(samples), np.empty(samples), np.empty(samples), np.empty(samples)
+    for b in range(n_orbits):
+        w = omega[b]
+        for k in range(samples):
+            tau = 2 * math.pi * k / samples
+            cos_1, sin_1 = math.cos(tau), math.sin(tau)
+            q0, q1, v1, a0, a1 = c[b, 0, 0], c[b, 1, 0], 0.0, 0.0, 0.0
+            cos_j, sin_j = 1.0, 0.0
+            for j in range(1, (nc - 1) // 2 + 1):
+                cos_j, sin_j = cos_j * cos_1 - sin_j * sin_1, sin_j * cos_1 + cos_j * sin_1
+                xc, xs = c[b, 0, 2 * j - 1], c[b, 0, 2 * j]
+                ec, es = c[b, 1, 2 * j - 1], c[b, 1, 2 * j]
+                q0 += xc * cos_j + xs * sin_j
+                q1 += ec * cos_j + es * sin_j
+                v1 += j * (es * cos_j - ec * sin_j)
+                a0 -= j * j * (xc * cos_j + xs * sin_j)
+                a1 -= j * j * (ec * cos_j + es * sin_j)
+            eta, eta_d, x_dd, eta_dd = q1, w * v1, w * w * a0, w * w * a1
+            s, co = math.sin(eta), math.cos(eta)
+            x[k], e[k] = q0, eta
+            normal[k] = (g * co + rbar * eta_d**2 + s * x_dd) / g
+            denominator = g / rbar + 1.4 * eta_dd * s + two_neta * eta_d * s + eta_d**2 * co
+            inside = denominator > 0 and abs(eta) < math.pi / 2
+            mu[k] = abs(0.4 * eta_dd * co) / denominator if inside else math.nan
+        out[b, 0], out[b, 1] = -_refined_min(-x), _refined_min(x)
+        out[b, 2], out[b, 3] = -_refined_min(-e), _refined_min(e)
+        out[b, 4] = np.max(np.abs(e))
+        out[b, 5] = _refined_min(normal)
+        valid = out[b, 4] < math.pi / 2 and out[b, 5] > 0
+        out[b, 6] = -_refined_min(-mu) if valid else math.nan
+
+
+def orbit_extremes(p, coefficients, omega, samples):
+    """What an orbit of the rolling model is read for, at ``samples`` phases, compiled.
+
+    The carrier displacement and the ball angle, the normal reaction (6.4) per ball weight
+    and the friction ratio rolling needs (6.7), summed from the orbit's Fourier series at
+    the phases 2 pi k / samples, and their extremes refined by a parabola through the
+    extreme sample and its neighbours (what :class:`bva_lib.studies.response.BallHarmonicBalance`
+    computes from :func:`bva_lib.system.model.contact_forces` and
+    :func:`bva_lib.system.contact.required_friction`; a test compares the two).
+
+    Parameters
+    ----------
+    p : ndarray
+        From :func:`parameters`.
+    coefficients : ndarray, shape (b, 2, 2 H + 1)
+        Fourier coefficients of x (m) and eta (rad) of b orbits.
+    omega : ndarray, shape (b,)
+        Their frequencies, rad/s.
+    samples : int
+        Phases per period.
+
+    Returns
+    -------
+    ndarray, shape (b, 7)
+        Per orbit: largest and smallest x (m), largest and smallest eta (rad), largest
+        ``|eta|`` (rad, not refined), smallest normal reaction (per m g) and, for an orbit
+        inside the model's domain (``|eta|`` < pi/2, normal reaction > 0), the largest
+        friction ratio rolling needs (else NaN).
+    """
+    coefficients = np.ascontiguousarray(coefficients, dtype=float)
+    omega = np.ascontiguousarray(omega, dtype=float).reshape(-1)
+    out = np.empty((coefficients.shape[0], 7))
+    _orbit_extremes(np.asarray(p, dtype=float), coefficients, omega, int(samples), out)
+    return out
