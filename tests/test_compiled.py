@@ -183,24 +183,49 @@ def test_an_event_without_a_root_over_its_step_is_a_failure_not_a_time():
     assert math.isnan(root)
 
 
-def test_a_changed_kernel_source_removes_the_integrator_s_cached_code(tmp_path):
-    source, cache = tmp_path / "kernels.py", tmp_path / "__pycache__"
+def test_a_changed_kernel_source_removes_the_cached_code_that_calls_it(tmp_path):
+    from types import SimpleNamespace
+
+    from bva_lib.solvers.numba_cache import forget_stale
+
+    source, cache = tmp_path / "kernels.py", tmp_path / "cache"
     source.write_text("x = 1\n")
     cache.mkdir()
-    compiled = [cache / "dop853._run-138.py311.nbi", cache / "dop853._run-138.py311.1.nbc",
-                cache / "continuation._follow-249.py311.nbi"]  # fmt: skip
-    other = cache / "kernels.derivatives-80.py311.nbi"
+    base = "ball_balance._follow-100.py311"  # how Numba names a function's cache files
+    dispatcher = SimpleNamespace(_cache=SimpleNamespace(
+        _cache_path=str(cache), _impl=SimpleNamespace(filename_base=base)))  # fmt: skip
+    compiled = [cache / f"{base}.nbi", cache / f"{base}.1.nbc", cache / f"{base}.2.nbc"]
+    other = cache / "ball_balance._newton-50.py311.nbi"  # another function's: kept
     for path in [*compiled, other]:
         path.write_text("")
-    assert dop853.forget_stale_compilations(cache, [source])  # no record yet: removed
+    assert forget_stale([dispatcher], [source])  # no record yet: removed
     assert not any(p.exists() for p in compiled) and other.exists()
     for path in compiled:
         path.write_text("")
-    assert not dop853.forget_stale_compilations(cache, [source])  # the same source: kept
+    assert not forget_stale([dispatcher], [source])  # the same source: kept
     assert all(p.exists() for p in compiled)
     source.write_text("x = 2\n")
-    assert dop853.forget_stale_compilations(cache, [source])  # changed: removed
+    assert forget_stale([dispatcher], [source])  # changed: removed
     assert not any(p.exists() for p in compiled) and other.exists()
+
+
+def test_the_stale_code_is_looked_for_where_numba_keeps_it(tmp_path):
+    # with NUMBA_CACHE_DIR (or a read-only package) Numba caches elsewhere: the stamps are
+    # written there, for every module whose compiled code calls the kernels
+    import subprocess
+    import sys
+
+    script = (
+        "from bva_lib.solvers import ball_balance, dop853\n"
+        "print(ball_balance._follow._cache._cache_path)\n"
+        "print(dop853._run._cache._cache_path)\n"
+    )
+    env = dict(__import__("os").environ, NUMBA_CACHE_DIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
+                         text=True, check=True).stdout.split()  # fmt: skip
+    assert all(path.startswith(str(tmp_path)) for path in out)
+    stamps = {p.name.split("-")[0] for p in tmp_path.rglob("*.kernels.sha256")}
+    assert {"ball_balance._follow", "ball_balance._newton", "dop853._run"} <= stamps
 
 
 def test_a_step_below_the_spacing_of_numbers_is_a_failure():
@@ -462,3 +487,35 @@ def test_the_compiled_newton_takes_newton_batch_s_steps(params):
             )
         statuses = {r.status for r in fast}
         assert statuses == {"converged" if max_iter == 30 else "max_iter", "not_finite"}
+
+
+def test_the_compiled_newton_and_continuation_at_their_edges():
+    # a singular Jacobian, an empty batch, a frequency per start, the fewest points
+    from bva_lib.solvers.continuation import continuation as generic
+    from bva_lib.solvers.harmonic_balance import HarmonicBalance
+    from bva_lib.studies.response import BallHarmonicBalance, branch
+
+    hb, stack, frequencies, _ = _orbit_stack(PAPER, size=3, seed=20)
+    singular = BallHarmonicBalance(PAPER, harmonics=7)
+    singular._projection[0] = 0.0  # one projected equation reads nothing: J singular
+    fast = singular.solve_batch(frequencies, stack)
+    slow = HarmonicBalance.solve_batch(singular, frequencies, stack)
+    assert [r.status for r in fast] == [r.status for r in slow] == ["singular"] * 3
+    assert [r.message for r in fast] == [r.message for r in slow]
+    assert [r.iterations for r in fast] == [r.iterations for r in slow]
+    assert hb.solve_batch([], np.empty((0, hb.size))) == []
+    assert HarmonicBalance.solve_batch(hb, [], np.empty((0, hb.size))) == []
+    with pytest.raises(ValueError, match="one frequency per start"):
+        hb.solve_batch(frequencies[:2], stack)
+    low, high = 0.7 * PAPER.omega0, 1.4 * PAPER.omega0
+    one = [branch(hb, low, high, describe=False, max_points=1, compiled=c) for c in (True, False)]
+    assert [b.status for b in one] == ["max_points"] * 2 and len(one[0].omega) == 1
+    assert one[0].message == one[1].message
+    np.testing.assert_allclose(one[0].z, one[1].z, rtol=0, atol=1e-14)
+    for compiled in (True, False):
+        with pytest.raises(ValueError, match="max_points must be an integer >= 1"):
+            branch(hb, low, high, describe=False, max_points=0, compiled=compiled)
+    with pytest.raises(ValueError, match="max_points"):
+        generic(lambda u, j: u, [0.0], 0.0, 1.0, max_points=0)
+    empty = hb.out_of_plane_generator(np.empty((0, hb.size)), np.empty(0))(np.empty((0, 3)))
+    assert empty.shape == (0, 3, 2, 2)

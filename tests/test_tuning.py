@@ -141,7 +141,9 @@ def test_fixed_point_heights_of_no_values_is_an_empty_table():
     assert bva_lib.fixed_point_heights(PAPER, "n_eta", [0.18]).shape == (1, 2)
 
 
-@pytest.mark.parametrize("name", ["rbar", "n_eta", "n_x", "f0", "nu", "omega0"])
+@pytest.mark.parametrize(
+    "name", ["rbar", "n_eta", "n_x", "f0", "g", "nu", "omega0", "n_y", "omega0_y"]
+)
 def test_fixed_point_heights_of_many_values_are_those_of_each_system(name):
     # many values are evaluated at once (the closed form is elementwise): the same bits as
     # one Params per value, and a value out of range names the field

@@ -17,12 +17,10 @@ Compiled code is cached on disk (Numba's ``cache=True``), so a new process loads
 a fraction of a second instead of compiling it again. Numba notices a change of this
 file but not of the kernels compiled into the integrator, so on import the integrator's
 cached code is removed when the kernels' source differs from the one it was compiled
-with (:func:`forget_stale_compilations`).
+with (:func:`bva_lib.solvers.numba_cache.forget_stale`).
 """
 
-import hashlib
 import math
-from pathlib import Path
 from typing import NamedTuple
 
 import numba
@@ -31,53 +29,13 @@ from scipy.integrate._ivp import dop853_coefficients as _coefficients
 
 from ..system import kernels
 from ..system.kernels import derivatives, event_values
+from .numba_cache import forget_stale
 
-__all__ = ["run", "Run", "EVENTS", "compile_now", "forget_stale_compilations", "DenseSolution",
-           "COMPLETED_CODE", "EVENT_CODE", "FAILED_CODE"]  # fmt: skip
+__all__ = ["run", "Run", "EVENTS", "compile_now", "DenseSolution", "COMPLETED_CODE",
+           "EVENT_CODE", "FAILED_CODE"]  # fmt: skip
 
 COMPLETED_CODE, EVENT_CODE, FAILED_CODE = 0, 1, -1
 
-# the modules of this folder whose compiled code calls the kernels
-COMPILED_WITH_KERNELS = ("dop853", "continuation", "newton")
-
-
-def forget_stale_compilations(folder=None, sources=None):
-    """Remove the cached compilations of the integrator (and of the compiled continuation and
-    Newton loops) if the kernels' source changed.
-
-    Parameters
-    ----------
-    folder : path, optional
-        Numba's cache of this module (default its ``__pycache__``).
-    sources : list of path, optional
-        The source files compiled into the integrator (default the kernels' module).
-
-    Returns
-    -------
-    bool
-        True when cached code was removed (or there was no record of the sources).
-    """
-    folder = Path(__file__).parent / "__pycache__" if folder is None else Path(folder)
-    sources = [Path(kernels.__file__)] if sources is None else [Path(p) for p in sources]
-    digest = hashlib.sha256(b"".join(path.read_bytes() for path in sources)).hexdigest()
-    stamp = folder / "dop853.kernels.sha256"
-    try:
-        if stamp.read_text() == digest:
-            return False
-    except OSError:
-        pass
-    try:
-        for module in COMPILED_WITH_KERNELS:
-            for path in folder.glob(f"{module}.*.nb[ic]"):
-                path.unlink(missing_ok=True)
-        folder.mkdir(parents=True, exist_ok=True)
-        stamp.write_text(digest)
-    except OSError:  # a read-only installation: Numba cannot cache there either
-        pass
-    return True
-
-
-forget_stale_compilations()
 
 _N_STAGES = _coefficients.N_STAGES  # 12
 _A = np.ascontiguousarray(_coefficients.A[:_N_STAGES, :_N_STAGES])
@@ -476,3 +434,6 @@ def compile_now():
     run(ROLLING, parameters(PAPER, 1.3), 2, (0.0, 1.0), np.zeros(4), rtol=1e-8, atol=1e-10,
         t_eval=np.array([0.5]))  # fmt: skip
     frequency_response(PAPER, [1.2, 1.3], check_from_rest=False)
+
+
+forget_stale([_rms, _initial_step, _dense, _event_at, _brentq, _run])  # before Numba loads them

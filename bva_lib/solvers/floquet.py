@@ -151,7 +151,10 @@ def magnus_product(a1, a2, h, terms=EXPM_TERMS):
     """
     a1 = np.ascontiguousarray(a1, dtype=float)
     a2 = np.ascontiguousarray(a2, dtype=float)
-    h = np.ascontiguousarray(h, dtype=float).reshape(-1)
+    if a1.ndim != 4 or a1.shape != a2.shape or a1.shape[2] != a1.shape[3]:
+        raise ValueError(f"a1 and a2 must be stacks (b, steps, m, m) of one shape, got "
+                         f"{a1.shape} and {a2.shape}")  # fmt: skip
+    h = np.ascontiguousarray(np.broadcast_to(h, a1.shape[:1]), dtype=float)
     out = np.empty((a1.shape[0], a1.shape[2], a1.shape[3]))
     _magnus_product(a1, a2, h, int(terms), out)
     return out

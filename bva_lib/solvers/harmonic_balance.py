@@ -27,7 +27,7 @@ import numpy as np
 
 from .newton import newton_batch
 
-__all__ = ["HarmonicBalance", "fourier_signals"]
+__all__ = ["HarmonicBalance", "fourier_basis", "fourier_signals"]
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -68,12 +68,28 @@ def fourier_signals(c, omega, phase):
     q, qd, qdd : ndarray, shape (n, b, k)
     """
     c = np.ascontiguousarray(c, dtype=float)
-    omega = np.ascontiguousarray(omega, dtype=float).reshape(-1)
+    omega = np.ascontiguousarray(np.broadcast_to(omega, (c.shape[0],)), dtype=float)
     phase = np.ascontiguousarray(np.broadcast_to(phase, (c.shape[0], np.shape(phase)[-1])),
                                  dtype=float)  # fmt: skip
     q, qd, qdd = (np.empty((c.shape[1],) + phase.shape) for _ in range(3))
     _fourier_signals(c, omega, phase, q, qd, qdd)
     return q, qd, qdd
+
+
+def fourier_basis(tau, harmonics):
+    """Values of 1, cos tau, sin tau, ..., cos H tau, sin H tau at phases ``tau``.
+
+    Returns
+    -------
+    ndarray, shape ``tau.shape + (2 H + 1,)``
+    """
+    tau = np.asarray(tau, dtype=float)
+    k = np.arange(1, harmonics + 1)
+    out = np.empty(tau.shape + (2 * harmonics + 1,))
+    out[..., 0] = 1.0
+    out[..., 1::2] = np.cos(np.multiply.outer(tau, k))
+    out[..., 2::2] = np.sin(np.multiply.outer(tau, k))
+    return out
 
 
 @functools.lru_cache(maxsize=16)
@@ -83,10 +99,7 @@ def _fourier_matrices(harmonics, samples):
     nc = 2 * harmonics + 1
     tau = 2 * np.pi * np.arange(samples) / samples
     k = np.arange(1, harmonics + 1)
-    basis = np.empty((samples, nc))
-    basis[:, 0] = 1.0
-    basis[:, 1::2] = np.cos(np.multiply.outer(tau, k))
-    basis[:, 2::2] = np.sin(np.multiply.outer(tau, k))
+    basis = fourier_basis(tau, harmonics)
     projection = np.linalg.pinv(basis)  # Galerkin projection onto the harmonics
     d = np.zeros((nc, nc))
     d[2 * k, 2 * k - 1] = -k  # d/dtau cos(k tau) = -k sin(k tau)
@@ -139,13 +152,7 @@ class HarmonicBalance:
 
     def basis(self, tau):
         """Values of 1, cos tau, sin tau, ..., cos H tau, sin H tau at phases ``tau``."""
-        tau = np.asarray(tau, dtype=float)
-        k = np.arange(1, self.H + 1)
-        out = np.empty(tau.shape + (self.nc,))
-        out[..., 0] = 1.0
-        out[..., 1::2] = np.cos(np.multiply.outer(tau, k))
-        out[..., 2::2] = np.sin(np.multiply.outer(tau, k))
-        return out
+        return fourier_basis(tau, self.H)
 
     def coefficients(self, z):
         """The unknowns as an (n, 2 H + 1) array: one row of coefficients per coordinate.

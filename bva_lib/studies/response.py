@@ -20,10 +20,10 @@ from types import SimpleNamespace
 import numba
 import numpy as np
 
+from ..solvers import ball_balance
 from ..solvers.continuation import continuation as follow
 from ..solvers.floquet import floquet, floquet_batch
 from ..solvers.harmonic_balance import HarmonicBalance, fourier_signals
-from ..solvers.newton import rolling_newton_batch
 from ..system import kernels, spatial, validation
 from .linear import linear_response
 
@@ -115,10 +115,9 @@ class BallHarmonicBalance(HarmonicBalance):
     Everything done per orbit runs compiled, each piece checked against the generic NumPy
     route of :class:`~bva_lib.solvers.harmonic_balance.HarmonicBalance` by a test: the
     projected residual and Jacobian (:func:`~bva_lib.system.kernels.rolling_balance`),
-    Newton's method (:func:`~bva_lib.solvers.newton.rolling_newton_batch`), the
-    continuation (:func:`branch`), the description of an orbit
-    (:func:`~bva_lib.system.kernels.orbit_extremes`) and the Floquet generator and
-    monodromy product (:func:`~bva_lib.system.kernels.rolling_generator`,
+    Newton's method and the continuation (:mod:`bva_lib.solvers.ball_balance`), the
+    description of an orbit (:func:`~bva_lib.system.kernels.orbit_extremes`) and the
+    Floquet generator and monodromy product (:func:`~bva_lib.system.kernels.rolling_generator`,
     :func:`~bva_lib.solvers.floquet.magnus_product`).
 
     Parameters
@@ -171,10 +170,10 @@ class BallHarmonicBalance(HarmonicBalance):
 
     def solve_batch(self, omega, z0, tol=1e-12, max_iter=30):
         """:meth:`~bva_lib.solvers.harmonic_balance.HarmonicBalance.solve_batch` in one compiled
-        loop (:func:`bva_lib.solvers.newton.rolling_newton_batch`, the same steps)."""
+        loop (:func:`bva_lib.solvers.ball_balance.newton_batch`, the same steps)."""
         data = (self._constants, self.tau, *self._bases, self._projection)
-        return rolling_newton_batch(data, omega, np.asarray(z0, dtype=float),
-                                    tol=tol * self.scale, max_iter=max_iter)  # fmt: skip
+        return ball_balance.newton_batch(data, omega, np.asarray(z0, dtype=float),
+                                         tol=tol * self.scale, max_iter=max_iter)  # fmt: skip
 
     def linear_guess(self, omega):
         """Coefficients of the linearised steady state (a good start far from folds)."""
@@ -226,10 +225,11 @@ class BallHarmonicBalance(HarmonicBalance):
             mass, damping, stiffness = spatial.out_of_plane_matrices(self.params, e, ed, xdd)
             m = mass.shape[-1]
             right = np.concatenate([stiffness, damping], axis=-1)
-            first = mass.reshape(-1, m, m)[0]
-            if np.array_equal(mass, np.broadcast_to(first, mass.shape)):  # one mass matrix
+            # the out-of-plane mass matrix does not change over an orbit: inverted once
+            first = mass.reshape(-1, m, m)[0] if mass.size else np.eye(m)
+            if np.array_equal(mass, np.broadcast_to(first, mass.shape)):
                 blocks = -np.linalg.inv(first) @ right
-            else:
+            else:  # (a mass that changes, should the linearisation ever give one)
                 blocks = -np.linalg.solve(mass, right)
             a = np.zeros(phase.shape + (2 * m, 2 * m))
             a[..., :m, m:] = np.eye(m)
@@ -365,10 +365,9 @@ def branch(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-
     max_iter : int
         Corrector iterations per step.
     compiled : bool
-        Follow the curve in one compiled loop on the compiled residual
-        (:func:`bva_lib.system.kernels.rolling_arclength_residual`, default); without, in
-        Python on the residual of
-        :meth:`~bva_lib.solvers.harmonic_balance.HarmonicBalance.continuation_residual`
+        Follow the curve in one compiled loop (:func:`bva_lib.solvers.ball_balance.continuation`,
+        default); without, by :func:`bva_lib.solvers.continuation.continuation` in Python
+        on :meth:`~bva_lib.solvers.harmonic_balance.HarmonicBalance.continuation_residual`
         (the same steps, the route a test compares it with).
 
     Returns
@@ -384,13 +383,20 @@ def branch(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-
         R, J = hb.continuation_residual(v * scale, True)
         return R, J * scale
 
-    data = (hb._constants, hb.tau, *hb._bases, hb._projection, scale)
-    curve = follow(
-        scaled, hb.linear_guess(omega_start) / scale[:-1], omega_start, omega_stop,
-        step=step, max_step=max_step, min_step=min_step, max_points=max_points,
-        max_iter=max_iter, start_tol=1e-12 * hb.scale,
-        kernel_data=data if compiled else None,
-    )  # fmt: skip
+    options = {
+        "step": step,
+        "max_step": max_step,
+        "min_step": min_step,
+        "max_points": max_points,
+        "max_iter": max_iter,
+        "start_tol": 1e-12 * hb.scale,
+    }
+    start = hb.linear_guess(omega_start) / scale[:-1]
+    if compiled:
+        data = (hb._constants, hb.tau, *hb._bases, hb._projection, scale)
+        curve = ball_balance.continuation(scaled, data, start, omega_start, omega_stop, **options)
+    else:
+        curve = follow(scaled, start, omega_start, omega_stop, **options)  # fmt: skip
     tangents = curve.tangents * scale
     tangents /= np.linalg.norm(tangents, axis=1, keepdims=True)
     curve = dataclasses.replace(curve, u=curve.u * scale, tangents=tangents)

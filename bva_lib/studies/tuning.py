@@ -53,6 +53,10 @@ def fixed_point_frequencies(params):
     return float(gamma1 * params.omega0), float(gamma2 * params.omega0)
 
 
+# fields that the closed form (5.1) reads and the fixed frequencies do not
+_CLOSED_FORM_ONLY = ("rbar", "n_eta", "n_x", "f0", "g")
+
+
 def fixed_point_heights(params, name, values):
     """Heights A(omega1), A(omega2) of the linear AFC while one parameter varies.
 
@@ -71,7 +75,7 @@ def fixed_point_heights(params, name, values):
     """
     validation.choice("name", name, [field.name for field in dataclasses.fields(params)])
     values = np.atleast_1d(values)
-    if name in ("omega0", "nu") or not values.size:  # the fixed frequencies move too
+    if name not in _CLOSED_FORM_ONLY or not values.size:  # (omega0, nu: the fixed points move)
         heights = []
         for value in values:
             p = dataclasses.replace(params, **{name: float(value)})

@@ -44,7 +44,8 @@ from .model import SPIN_INERTIA
 
 __all__ = ["ROLLING", "STICK", "SLIP", "SPATIAL", "parameters", "spatial_parameters",
            "accelerations", "derivatives", "event_values", "rolling_residual",
-           "rolling_balance", "rolling_generator", "rolling_arclength_residual"]  # fmt: skip
+           "rolling_balance", "rolling_generator", "rolling_arclength_residual",
+           "orbit_extremes"]  # fmt: skip
 
 ROLLING, STICK, SLIP, SPATIAL = 0, 1, 2, 3
 
@@ -417,7 +418,7 @@ def rolling_arclength_residual(data, v, R, J):
     ``data`` is ``(p, tau, E, ED, EDD, P, scale)``: the arguments of
     :func:`rolling_balance` and the scales of the unknowns u = (z, omega) (the curve is
     followed in v = u / scale). Fills R(u) and J = [dR/dz, dR/domega] times the scales in
-    place (the ``kernel`` of :func:`bva_lib.solvers.continuation.continuation`).
+    place (for :func:`bva_lib.solvers.ball_balance.continuation`).
     """
     p, tau, E, ED, EDD, P, scale = data
     size = v.size - 1
@@ -514,7 +515,7 @@ def orbit_extremes(p, coefficients, omega, samples):
         friction ratio rolling needs (else NaN).
     """
     coefficients = np.ascontiguousarray(coefficients, dtype=float)
-    omega = np.ascontiguousarray(omega, dtype=float).reshape(-1)
+    omega = np.ascontiguousarray(np.broadcast_to(omega, coefficients.shape[:1]), dtype=float)
     out = np.empty((coefficients.shape[0], 7))
     _orbit_extremes(np.asarray(p, dtype=float), coefficients, omega, int(samples), out)
     return out
