@@ -457,3 +457,12 @@ def test_a_bad_tolerance_of_the_band_is_refused_by_name(band_on_grids):
     response = bva_lib.frequency_response(FIXED, [1.3], check_from_rest=False)
     with pytest.raises(ValueError, match="xtol"):
         bva_lib.out_of_plane_band(FIXED, response, xtol=0.0)
+
+
+def test_the_cross_product_is_numpy_s_bit_for_bit():
+    # the right-hand sides take their cross products from spatial.cross (NumPy's products
+    # and differences without numpy.cross's generality): the same bits, broadcast alike
+    rng = np.random.default_rng(21)
+    for shape_a, shape_b in (((3,), (3,)), ((5, 3), (3,)), ((4, 1, 3), (1, 6, 3))):
+        a, b = rng.normal(size=shape_a), rng.normal(size=shape_b) * 1e3
+        np.testing.assert_array_equal(spatial.cross(a, b), np.cross(a, b))

@@ -45,6 +45,7 @@ import numpy as np
 from . import validation
 
 __all__ = [
+    "cross",
     "chart",
     "carrier_moves_in_y",
     "force_direction",
@@ -79,6 +80,22 @@ def force_direction(direction):
     return math.cos(angle), math.sin(angle)
 
 
+def cross(a, b):
+    """``numpy.cross`` of 3-vectors along the last axis, by the same products and differences
+    (bit for bit, a test checks), without its generality's cost on the small arrays of a
+    right-hand side."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    a0, a1, a2, b0, b1, b2 = a[..., 0], a[..., 1], a[..., 2], b[..., 0], b[..., 1], b[..., 2]
+    return _vector(a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0)
+
+
+def _vector(a, b, c):
+    """The components a, b, c (broadcast against each other) as vectors, shape (..., 3)."""
+    out = np.empty(np.broadcast_shapes(np.shape(a), np.shape(b), np.shape(c)) + (3,))
+    out[..., 0], out[..., 1], out[..., 2] = a, b, c
+    return out
+
+
 def chart(eta, psi):
     """The unit vector u and its first and second derivatives in the chart (eta, psi).
 
@@ -93,10 +110,7 @@ def chart(eta, psi):
     """
     se, ce, sp, cp = np.sin(eta), np.cos(eta), np.sin(psi), np.cos(psi)
     zero = np.zeros_like(se * sp)
-
-    def vector(a, b, c):
-        return np.stack(np.broadcast_arrays(a, b, c), axis=-1)
-
+    vector = _vector
     u = vector(-se * cp, sp, -ce * cp)
     u_eta = vector(-ce * cp, zero, se * cp)
     u_psi = vector(se * sp, cp, ce * sp)
@@ -177,7 +191,7 @@ def lagrange_accelerations(params, t, q, qd, omega, *, direction=0.0, spin=0.0):
                      - frequencies[i] ** 2 * positions[..., i]
                      - p.nu * p.rbar * velocity_part[..., i])  # fmt: skip
     # ball rows: u_j . (X'' + 1.4 rbar (u_eta eta'' + u_psi psi'' + velocity part) + ...) = 0
-    gyroscopic = 0.4 * spin * np.cross(u, u_dot)
+    gyroscopic = 0.4 * spin * cross(u, u_dot)
     rest = 1.4 * p.rbar * velocity_part + gyroscopic + 2 * p.n_eta * p.rbar * u_dot
     rest[..., 2] += p.g
     for row, u_j in ((k, u_e), (k + 1, u_p)):
@@ -302,7 +316,7 @@ def lagrange_state(newton_euler, params):
     position[:k], rate[:k] = s[:k], s[k : 2 * k]
     rho, scaled = s[2 * k : 2 * k + 3], s[2 * k + 3 : 2 * k + 6]
     u = rho / np.linalg.norm(rho)
-    u_dot = np.cross(u, scaled) / params.rbar
+    u_dot = cross(u, scaled) / params.rbar
     psi = math.asin(np.clip(u[1], -1, 1))
     eta = math.atan2(-u[0], -u[2])
     _, u_e, u_p, *_ = chart(eta, psi)
@@ -321,7 +335,7 @@ def newton_euler_state(lagrange, params, spin=0.0):
     s = np.asarray(lagrange, dtype=float)
     u, u_e, u_p, *_ = chart(s[2], s[3])
     rho_dot = params.rbar * (u_e * s[6] + u_p * s[7])
-    scaled = np.cross(rho_dot, u) + spin * u
+    scaled = cross(rho_dot, u) + spin * u
     return np.concatenate([s[:k], s[4 : 4 + k], params.rbar * u, scaled])
 
 
@@ -355,7 +369,7 @@ def newton_euler_rhs(params, omega, *, direction=0.0):
         position, rate = state[:k], state[k : 2 * k]
         rho, scaled = state[2 * k : 2 * k + 3], state[2 * k + 3 :]
         u = rho / math.sqrt(rho @ rho)
-        rho_dot = np.cross(u, scaled)
+        rho_dot = cross(u, scaled)
         u_dot = rho_dot / p.rbar
         a = matrix.copy()
         # carrier rows: X''_h + nu f_h = a_f - 2 n X' - omega0^2 X + 2 nu n_eta rho'_h
@@ -366,11 +380,11 @@ def newton_euler_rhs(params, omega, *, direction=0.0):
         # ball rows: 3.5 f - 2.5 u (u . f) - X''_3 = g e_z + 2 n_eta rho' + u' x Omega
         a[k:, k:] = 3.5 * np.eye(3) - 2.5 * np.outer(u, u)
         a[k : k + k, :k] -= np.eye(k)
-        b[k:] = 2 * p.n_eta * rho_dot + np.cross(u_dot, scaled)
+        b[k:] = 2 * p.n_eta * rho_dot + cross(u_dot, scaled)
         b[k + 2] += p.g
         solved = np.linalg.solve(a, b)
         accel, force = solved[:k], solved[k:]
-        return np.concatenate([rate, accel, rho_dot, np.cross(u, force) / 0.4])
+        return np.concatenate([rate, accel, rho_dot, cross(u, force) / 0.4])
 
     return rhs
 
