@@ -385,6 +385,24 @@ def test_the_out_of_plane_generator_is_the_linearised_spatial_model(params):
         np.testing.assert_allclose(mass @ block, -matrix, rtol=1e-12, atol=1e-12)
 
 
+def test_an_out_of_plane_mass_that_changes_is_solved_at_each_time(monkeypatch):
+    # the generator inverts the mass matrix once because it does not change over an orbit;
+    # were it to change, each time has its own solve
+    hb, stack, frequencies, times = _orbit_stack(MAST)
+    matrices = spatial.out_of_plane_matrices
+
+    def changing(params, eta, eta_dot, x_ddot):
+        mass, damping, stiffness = matrices(params, eta, eta_dot, x_ddot)
+        return mass * (1.5 + np.sin(eta))[..., None, None], damping, stiffness
+
+    monkeypatch.setattr(spatial, "out_of_plane_matrices", changing)
+    got = hb.out_of_plane_generator(stack, frequencies)(times)
+    (_, e), (_, ed), (xdd, _) = hb.signals_batch(stack, frequencies, frequencies[:, None] * times)
+    mass, damping, stiffness = changing(MAST, e, ed, xdd)
+    np.testing.assert_allclose(mass @ got[..., 2:, :2], -stiffness, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(mass @ got[..., 2:, 2:], -damping, rtol=1e-12, atol=1e-12)
+
+
 @pytest.mark.parametrize("params", [PAPER, MAST], ids=["fixed-in-y", "mast"])
 def test_the_compiled_monodromy_is_the_numpy_product(params):
     from bva_lib.solvers.floquet import expm_stack, magnus_product, monodromy_batch
@@ -439,7 +457,7 @@ def test_the_compiled_orbit_extremes_are_the_numpy_description(params):
     # the extremes an orbit is read for, from one compiled pass, against the signals of
     # the generic harmonic balance, contact_forces, required_friction and the NumPy
     # refinement of a sampled minimum; random orbits inside and outside the domain
-    from bva_lib.solvers.harmonic_balance import HarmonicBalance
+    from bva_lib.solvers.harmonic_balance import HarmonicBalance, fourier_signals
     from bva_lib.studies.response import _refined_min
     from bva_lib.system.contact import required_friction
 
@@ -456,8 +474,8 @@ def test_the_compiled_orbit_extremes_are_the_numpy_description(params):
     mu_max = np.where(valid, -_refined_min(-np.where(valid[:, None], mu, 0.0)), np.nan)
     want = np.column_stack([-_refined_min(-x), _refined_min(x), -_refined_min(-e),
                             _refined_min(e), eta_max, normal_min, mu_max])  # fmt: skip
-    got = kernels.orbit_extremes(hb._constants, hb.coefficients(stack), frequencies,
-                                 hb.fine_tau.size)  # fmt: skip
+    signals = fourier_signals(hb.coefficients(stack), frequencies, hb.fine_tau)
+    got = kernels.orbit_extremes(hb._constants, *signals)
     assert valid.any() and not valid.all()
     np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-12)
     orbits = hb.orbits(stack, frequencies)

@@ -156,6 +156,8 @@ class BallHarmonicBalance(HarmonicBalance):
         self._constants = constants
         self._bases = tuple(np.ascontiguousarray(basis) for basis in self._stack)
         self._projection = np.ascontiguousarray(self.P)
+        # the arguments of the compiled balance (kernels.rolling_balance)
+        self._balance_data = (constants, self.tau, *self._bases, self._projection)
         self.fine_tau = 2 * np.pi * np.arange(fine) / fine
         self.magnus_steps = validation.count("magnus_steps", magnus_steps, 2)
         self.out_of_plane = bool(out_of_plane)
@@ -171,8 +173,7 @@ class BallHarmonicBalance(HarmonicBalance):
     def solve_batch(self, omega, z0, tol=1e-12, max_iter=30):
         """:meth:`~bva_lib.solvers.harmonic_balance.HarmonicBalance.solve_batch` in one compiled
         loop (:func:`bva_lib.solvers.ball_balance.newton_batch`, the same steps)."""
-        data = (self._constants, self.tau, *self._bases, self._projection)
-        return ball_balance.newton_batch(data, omega, np.asarray(z0, dtype=float),
+        return ball_balance.newton_batch(self._balance_data, omega, np.asarray(z0, dtype=float),
                                          tol=tol * self.scale, max_iter=max_iter)  # fmt: skip
 
     def linear_guess(self, omega):
@@ -253,9 +254,9 @@ class BallHarmonicBalance(HarmonicBalance):
         omega = np.asarray(omega, dtype=float)
         if not len(omega):
             return []
-        # the extremes over the fine phases, in one compiled pass
-        extremes = kernels.orbit_extremes(self._constants, self.coefficients(z), omega,
-                                          len(self.fine_tau))  # fmt: skip
+        # the extremes over the fine phases, compiled
+        signals = fourier_signals(self.coefficients(z), omega, self.fine_tau)
+        extremes = kernels.orbit_extremes(self._constants, *signals)
         x_max, x_min, e_max, e_min, eta_max, normal_min, mu_max = extremes.T
         valid = (eta_max < np.pi / 2) & (normal_min > 0)
         x_amplitude = (x_max - x_min) / 2
@@ -393,7 +394,7 @@ def branch(hb, omega_start, omega_stop, *, step=0.01, max_step=0.2, min_step=1e-
     }
     start = hb.linear_guess(omega_start) / scale[:-1]
     if compiled:
-        data = (hb._constants, hb.tau, *hb._bases, hb._projection, scale)
+        data = (*hb._balance_data, scale)
         curve = ball_balance.continuation(scaled, data, start, omega_start, omega_stop, **options)
     else:
         curve = follow(scaled, start, omega_start, omega_stop, **options)  # fmt: skip
@@ -541,9 +542,14 @@ def _hermite_guesses(branch, segments, omega):
     t0, t1 = branch.tangents[segments] * chord, branch.tangents[segments + 1] * chord
 
     s = _hermite_parameters(u0[:, -1], t0[:, -1], u1[:, -1], t1[:, -1], omega)[:, None]
-    h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
-    h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+    h00, h10, h01, h11 = _hermite_weights.py_func(s)  # the same weights, with NumPy
     return (h00 * u0 + h10 * t0 + h01 * u1 + h11 * t1)[:, :-1]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _hermite_weights(s):
+    """The cubic Hermite basis at s in [0, 1]: ends' values and slopes."""
+    return 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -556,8 +562,8 @@ def _hermite_parameters(w0, m0, w1, m1, omega):
         rising = w1[i] > w0[i]
         for _ in range(40):
             mid = (lo + hi) / 2
-            at = ((2 * mid**3 - 3 * mid**2 + 1) * w0[i] + (mid**3 - 2 * mid**2 + mid) * m0[i]
-                  + (-2 * mid**3 + 3 * mid**2) * w1[i] + (mid**3 - mid**2) * m1[i])  # fmt: skip
+            h00, h10, h01, h11 = _hermite_weights(mid)
+            at = h00 * w0[i] + h10 * m0[i] + h01 * w1[i] + h11 * m1[i]
             if (at > omega[i]) == rising:
                 hi = mid
             else:

@@ -450,61 +450,43 @@ def _refined_min(values):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _orbit_extremes(p, c, omega, samples, out):
-    n_orbits, nc = c.shape[0], c.shape[2]
+def _orbit_extremes(p, x, e, ed, xdd, edd, out):
     rbar, g, two_neta = p[_RBAR], p[_G], p[_TWO_NETA_RBAR] / p[_RBAR]
-    x, e, normal, mu = np.empty(samples), np.empty(samples), np.empty(samples), np.empty(samples)
-    for b in range(n_orbits):
-        w = omega[b]
+    samples = x.shape[1]
+    normal, mu = np.empty(samples), np.empty(samples)
+    for b in range(x.shape[0]):
         for k in range(samples):
-            tau = 2 * math.pi * k / samples
-            cos_1, sin_1 = math.cos(tau), math.sin(tau)
-            q0, q1, v1, a0, a1 = c[b, 0, 0], c[b, 1, 0], 0.0, 0.0, 0.0
-            cos_j, sin_j = 1.0, 0.0
-            for j in range(1, (nc - 1) // 2 + 1):
-                cos_j, sin_j = cos_j * cos_1 - sin_j * sin_1, sin_j * cos_1 + cos_j * sin_1
-                xc, xs = c[b, 0, 2 * j - 1], c[b, 0, 2 * j]
-                ec, es = c[b, 1, 2 * j - 1], c[b, 1, 2 * j]
-                q0 += xc * cos_j + xs * sin_j
-                q1 += ec * cos_j + es * sin_j
-                v1 += j * (es * cos_j - ec * sin_j)
-                a0 -= j * j * (xc * cos_j + xs * sin_j)
-                a1 -= j * j * (ec * cos_j + es * sin_j)
-            eta, eta_d, x_dd, eta_dd = q1, w * v1, w * w * a0, w * w * a1
+            eta, eta_d, x_dd, eta_dd = e[b, k], ed[b, k], xdd[b, k], edd[b, k]
             s, co = math.sin(eta), math.cos(eta)
-            x[k], e[k] = q0, eta
             normal[k] = (g * co + rbar * eta_d**2 + s * x_dd) / g
             denominator = g / rbar + 1.4 * eta_dd * s + two_neta * eta_d * s + eta_d**2 * co
             inside = denominator > 0 and abs(eta) < math.pi / 2
             mu[k] = abs(0.4 * eta_dd * co) / denominator if inside else math.nan
-        out[b, 0], out[b, 1] = -_refined_min(-x), _refined_min(x)
-        out[b, 2], out[b, 3] = -_refined_min(-e), _refined_min(e)
-        out[b, 4] = np.max(np.abs(e))
+        out[b, 0], out[b, 1] = -_refined_min(-x[b]), _refined_min(x[b])
+        out[b, 2], out[b, 3] = -_refined_min(-e[b]), _refined_min(e[b])
+        out[b, 4] = np.max(np.abs(e[b]))
         out[b, 5] = _refined_min(normal)
         valid = out[b, 4] < math.pi / 2 and out[b, 5] > 0
         out[b, 6] = -_refined_min(-mu) if valid else math.nan
 
 
-def orbit_extremes(p, coefficients, omega, samples):
-    """What an orbit of the rolling model is read for, at ``samples`` phases, compiled.
+def orbit_extremes(p, q, qd, qdd):
+    """What an orbit of the rolling model is read for, compiled.
 
     The carrier displacement and the ball angle, the normal reaction (6.4) per ball weight
-    and the friction ratio rolling needs (6.7), summed from the orbit's Fourier series at
-    the phases 2 pi k / samples, and their extremes refined by a parabola through the
-    extreme sample and its neighbours (what :class:`bva_lib.studies.response.BallHarmonicBalance`
-    computes from :func:`bva_lib.system.model.contact_forces` and
+    and the friction ratio rolling needs (6.7) at the samples of a period, and their
+    extremes refined by a parabola through the extreme sample and its neighbours (what
+    :class:`bva_lib.studies.response.BallHarmonicBalance` computed from
+    :func:`bva_lib.system.model.contact_forces` and
     :func:`bva_lib.system.contact.required_friction`; a test compares the two).
 
     Parameters
     ----------
     p : ndarray
         From :func:`parameters`.
-    coefficients : ndarray, shape (b, 2, 2 H + 1)
-        Fourier coefficients of x (m) and eta (rad) of b orbits.
-    omega : ndarray, shape (b,)
-        Their frequencies, rad/s.
-    samples : int
-        Phases per period.
+    q, qd, qdd : sequence of two ndarray, each (b, samples)
+        ``(x, eta)`` of b orbits at equally spaced phases of a period, their rates and
+        accelerations.
 
     Returns
     -------
@@ -514,8 +496,7 @@ def orbit_extremes(p, coefficients, omega, samples):
         inside the model's domain (``|eta|`` < pi/2, normal reaction > 0), the largest
         friction ratio rolling needs (else NaN).
     """
-    coefficients = np.ascontiguousarray(coefficients, dtype=float)
-    omega = np.ascontiguousarray(np.broadcast_to(omega, coefficients.shape[:1]), dtype=float)
-    out = np.empty((coefficients.shape[0], 7))
-    _orbit_extremes(np.asarray(p, dtype=float), coefficients, omega, int(samples), out)
+    signals = [np.ascontiguousarray(v, dtype=float) for v in (q[0], q[1], qd[1], qdd[0], qdd[1])]
+    out = np.empty((signals[0].shape[0], 7))
+    _orbit_extremes(np.asarray(p, dtype=float), *signals, out)
     return out
