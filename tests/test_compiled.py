@@ -364,6 +364,13 @@ def test_the_compiled_signals_and_floquet_generator_are_the_generic_ones(params)
     generic = HarmonicBalance.signals_batch(hb, stack, frequencies, phase)
     for got, want in zip(compiled, generic, strict=True):
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+    # phases common to every orbit: their table made once, the same signals bit for bit
+    common = fourier_signals(hb.coefficients(stack), frequencies, hb.fine_tau)
+    each = np.broadcast_to(hb.fine_tau, (len(stack), hb.fine_tau.size))
+    spread = fourier_signals(hb.coefficients(stack), frequencies, each)
+    np.testing.assert_array_equal(np.array(common), np.array(spread))
+    assert np.array(fourier_signals(hb.coefficients(stack[:0]), frequencies[:0],
+                                    hb.fine_tau)).shape == (3, 2, 0, hb.fine_tau.size)  # fmt: skip
     got = hb.variational_generator_batch(stack, frequencies)(times)
     want = HarmonicBalance.variational_generator_batch(hb, stack, frequencies)(times)
     assert got.shape == want.shape == (4, 9, 4, 4)

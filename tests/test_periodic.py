@@ -225,3 +225,56 @@ def test_extreme_of_an_unknown_quantity():
         response_extreme(PAPER, response, "speed")
     with pytest.raises(ValueError, match="xatol"):
         response_extreme(PAPER, response, xatol=0.0)
+
+
+@pytest.mark.parametrize(
+    "params",
+    [FOLDING, PAPER, dataclasses.replace(PAPER, n_eta=0.05, f0=0.3 * 9.81), OTHER],
+    ids=["folding", "paper", "strong", "other"],
+)
+def test_stability_only_where_it_decides_gives_the_same_response(params):
+    """stability="choice" computes fewer multipliers, never another orbit or peak."""
+    omega = np.linspace(0.8 * params.omega0, 1.3 * params.omega0, 41)
+    full = frequency_response(params, omega, check_from_rest=False)
+    lazy = frequency_response(params, omega, check_from_rest=False, stability="choice")
+    for field in ("x_amplitude", "eta_amplitude", "mu_max", "normal_min",
+                  "out_of_plane_multiplier"):  # fmt: skip
+        np.testing.assert_array_equal(getattr(lazy, field), getattr(full, field))
+    assert list(lazy.status) == list(full.status) and lazy.messages == full.messages
+    assert full.stability_known.all()
+    known = lazy.stability_known
+    np.testing.assert_array_equal(lazy.stable[known], full.stable[known])
+    assert response_extreme(params, lazy) == response_extreme(params, full)
+    # every orbit at a frequency with several, and every orbit that leaves the plane, is known
+    for orbits_full, orbits_lazy in zip(full.orbits, lazy.orbits, strict=True):
+        for a, b in zip(orbits_full, orbits_lazy, strict=True):
+            if len(orbits_full) > 1 or not a.planar_stable:
+                assert a.stable == b.stable
+                np.testing.assert_array_equal(a.multipliers, b.multipliers)
+    if params is FOLDING:
+        assert lazy.coexisting.any() and not known.all()
+
+
+def test_stability_choice_is_checked_and_complete_when_integrating_from_rest():
+    omega = [1.2, 1.3]
+    with pytest.raises(ValueError, match="stability must be one of all, choice"):
+        frequency_response(PAPER, omega, stability="some")
+    full = frequency_response(PAPER, omega)
+    lazy = frequency_response(PAPER, omega, stability="choice")
+    assert lazy.stability_known.all()
+    np.testing.assert_array_equal(lazy.stable, full.stable)
+
+
+def test_with_stability_gives_the_multipliers_of_a_full_description():
+    omega = np.array([1.1, 1.25, 1.4])
+    with_floquet, without = HarmonicBalance(PAPER), HarmonicBalance(PAPER, stability=False)
+    z = np.array([with_floquet.solve_batch([w], with_floquet.linear_guess(w)[None])[0].x
+                  for w in omega])  # fmt: skip
+    described = with_floquet.orbits(z, omega)
+    bare = without.orbits(z, omega)
+    assert all(not o.stable and np.isnan(o.multipliers).all() for o in bare)
+    added = without.with_stability(bare)
+    for a, b in zip(described, added, strict=True):
+        np.testing.assert_array_equal(a.multipliers, b.multipliers)
+        assert a.stable == b.stable
+    assert without.with_stability([]) == []

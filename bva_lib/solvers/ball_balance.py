@@ -39,15 +39,24 @@ def _newton(p, tau, E, ED, EDD, P, omega, x, tol, max_iter, codes, iterations, r
     for m in range(x.shape[0]):
         z, w = x[m : m + 1].copy(), omega[m : m + 1].copy()
         code, used, residual = 1, max_iter, math.inf
+        small_step = False
         for iteration in range(max_iter + 1):
-            kernels._rolling_balance(p, tau, E, ED, EDD, P, z, w, False, value, no_j, no_dr)
+            # the residual alone where convergence is likely (after a small step), else
+            # with the Jacobian, whose call gives the same residual
+            with_jacobian = not small_step and iteration < max_iter
+            if with_jacobian:
+                kernels._rolling_balance(p, tau, E, ED, EDD, P, z, w, True, R, J, dR)
+                value[0] = R[0]
+            else:
+                kernels._rolling_balance(p, tau, E, ED, EDD, P, z, w, False, value, no_j, no_dr)
             residual = np.max(np.abs(value[0])) if np.all(np.isfinite(value[0])) else math.inf
             if residual < tol:
                 code, used = 0, iteration
                 break
             if iteration == max_iter:
                 break
-            kernels._rolling_balance(p, tau, E, ED, EDD, P, z, w, True, R, J, dR)
+            if not with_jacobian:
+                kernels._rolling_balance(p, tau, E, ED, EDD, P, z, w, True, R, J, dR)
             if not (np.all(np.isfinite(J[0])) and np.all(np.isfinite(R[0]))):
                 # NumPy's solve gives a step that is not finite from a NaN (Numba's
                 # refuses): the iterate is not finite
@@ -63,6 +72,7 @@ def _newton(p, tau, E, ED, EDD, P, omega, x, tol, max_iter, codes, iterations, r
             if not np.all(np.isfinite(z[0])):
                 code, used, residual = 2, iteration + 1, math.inf
                 break
+            small_step = np.max(np.abs(step)) < 1e-6 * max(1.0, np.max(np.abs(z[0])))
         x[m] = z[0]
         codes[m], iterations[m], residuals[m] = code, used, residual
 

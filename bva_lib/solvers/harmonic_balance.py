@@ -32,23 +32,29 @@ __all__ = ["HarmonicBalance", "fourier_basis", "fourier_signals"]
 
 @numba.njit(cache=True, error_model="numpy")
 def _fourier_signals(c, omega, phase, q, qd, qdd):
+    # phase (b, k), or (1, k) for phases common to every orbit (their table made once)
     n_orbits, n_dof, nc = c.shape
+    harmonics, n_phases = (nc - 1) // 2, phase.shape[1]
+    cos_j, sin_j = np.empty((harmonics + 1, n_phases)), np.empty((harmonics + 1, n_phases))
     for b in range(n_orbits):
+        if b < phase.shape[0]:
+            for k in range(n_phases):
+                cos_j[1, k], sin_j[1, k] = math.cos(phase[b, k]), math.sin(phase[b, k])
+            for j in range(2, harmonics + 1):  # cos j tau, sin j tau by angle addition
+                for k in range(n_phases):
+                    cos_j[j, k] = cos_j[j - 1, k] * cos_j[1, k] - sin_j[j - 1, k] * sin_j[1, k]
+                    sin_j[j, k] = sin_j[j - 1, k] * cos_j[1, k] + cos_j[j - 1, k] * sin_j[1, k]
         w = omega[b]
-        for k in range(phase.shape[1]):
-            tau = phase[b, k]
-            cos_1, sin_1 = math.cos(tau), math.sin(tau)
-            for v in range(n_dof):
-                q[v, b, k], qd[v, b, k], qdd[v, b, k] = c[b, v, 0], 0.0, 0.0
-            cos_j, sin_j = 1.0, 0.0
-            for j in range(1, (nc - 1) // 2 + 1):
-                # cos j tau, sin j tau by the angle-addition formulas
-                cos_j, sin_j = cos_j * cos_1 - sin_j * sin_1, sin_j * cos_1 + cos_j * sin_1
-                for v in range(n_dof):
-                    a, s = c[b, v, 2 * j - 1], c[b, v, 2 * j]
-                    q[v, b, k] += a * cos_j + s * sin_j
-                    qd[v, b, k] += w * j * (s * cos_j - a * sin_j)
-                    qdd[v, b, k] -= w * w * j * j * (a * cos_j + s * sin_j)
+        for v in range(n_dof):
+            value, rate, acceleration = q[v, b], qd[v, b], qdd[v, b]
+            value[:], rate[:], acceleration[:] = c[b, v, 0], 0.0, 0.0
+            for j in range(1, harmonics + 1):  # the terms of each phase in ascending j
+                a, s = c[b, v, 2 * j - 1], c[b, v, 2 * j]
+                w_j, w_jj = w * j, w * w * j * j
+                for k in range(n_phases):
+                    value[k] += a * cos_j[j, k] + s * sin_j[j, k]
+                    rate[k] += w_j * (s * cos_j[j, k] - a * sin_j[j, k])
+                    acceleration[k] -= w_jj * (a * cos_j[j, k] + s * sin_j[j, k])
 
 
 def fourier_signals(c, omega, phase):
@@ -60,8 +66,8 @@ def fourier_signals(c, omega, phase):
         Coefficients, ordered 1, cos tau, sin tau, ..., cos H tau, sin H tau.
     omega : ndarray, shape (b,)
         Frequencies, rad/s (d/dt = omega d/dtau).
-    phase : ndarray, shape (b, k)
-        Phases tau of each orbit, rad.
+    phase : ndarray, shape (b, k) or (k,)
+        Phases tau of each orbit, or the same phases for every orbit, rad.
 
     Returns
     -------
@@ -69,9 +75,12 @@ def fourier_signals(c, omega, phase):
     """
     c = np.ascontiguousarray(c, dtype=float)
     omega = np.ascontiguousarray(np.broadcast_to(omega, (c.shape[0],)), dtype=float)
-    phase = np.ascontiguousarray(np.broadcast_to(phase, (c.shape[0], np.shape(phase)[-1])),
-                                 dtype=float)  # fmt: skip
-    q, qd, qdd = (np.empty((c.shape[1],) + phase.shape) for _ in range(3))
+    if np.ndim(phase) == 1:  # common to every orbit
+        phase = np.ascontiguousarray(phase, dtype=float)[None]
+    else:
+        phase = np.ascontiguousarray(np.broadcast_to(phase, (c.shape[0], np.shape(phase)[-1])),
+                                     dtype=float)  # fmt: skip
+    q, qd, qdd = (np.empty((c.shape[1], c.shape[0], phase.shape[1])) for _ in range(3))
     _fourier_signals(c, omega, phase, q, qd, qdd)
     return q, qd, qdd
 

@@ -137,16 +137,15 @@ def result(x, status, iterations, residual, tol, max_iter):
     """The :class:`NewtonResult` of a member that ended with ``status`` after ``iterations``
     Jacobian evaluations, its largest absolute residual ``residual`` (``tol`` and
     ``max_iter`` those of the iteration)."""
-    messages = {
-        CONVERGED: f"converged in {iterations} iterations",
-        SINGULAR: "Newton's method: singular Jacobian",
-        NOT_FINITE: "Newton's method: the iterate is not finite",
-        MAX_ITER: (
-            f"Newton's method did not converge in {max_iter} iterations "
-            f"(residual {residual:.2e} > tolerance {tol:.2e})"
-        ),  # fmt: skip
-    }
-    return NewtonResult(np.array(x, dtype=float), status, messages[status], int(iterations),
+    if status == CONVERGED:
+        message = f"converged in {iterations} iterations"
+    elif status == MAX_ITER:
+        message = (f"Newton's method did not converge in {max_iter} iterations "
+                   f"(residual {residual:.2e} > tolerance {tol:.2e})")  # fmt: skip
+    else:
+        message = {SINGULAR: "Newton's method: singular Jacobian",
+                   NOT_FINITE: "Newton's method: the iterate is not finite"}[status]  # fmt: skip
+    return NewtonResult(np.array(x, dtype=float), status, message, int(iterations),
                         float(residual))  # fmt: skip
 
 

@@ -195,11 +195,17 @@ def linear_peaks(params):
                                 poly.polymul(numerator, poly.polyder(denominator)))  # fmt: skip
     stationary_d_c = poly.polyder(stationary_c)
 
+    def horner(v, coefficients):  # numpy.polynomial.polynomial.polyval's steps, for one v
+        value = coefficients[-1] + v * 0
+        for c in coefficients[-2::-1]:
+            value = c + value * v
+        return value
+
     def stationary(v):
-        return poly.polyval(v, stationary_c)
+        return horner(v, stationary_c)
 
     def stationary_d(v):
-        return poly.polyval(v, stationary_d_c)
+        return horner(v, stationary_d_c)
 
     peaks = []
     for root in poly.polyroots(stationary_c):

@@ -478,9 +478,9 @@ def nonlinear_peak(params, band=None, n_omega=81, *, max_iter=30, planar=False):
     n_omega = validation.count("n_omega", n_omega, 3)
     omega = np.linspace(low, high, n_omega)
     # the out-of-plane multipliers only where the plane is asked about (they change no
-    # amplitude and no choice of orbit)
+    # amplitude and no choice of orbit), the in-plane ones only where they decide something
     response = frequency_response(params, omega, check_from_rest=False, max_iter=max_iter,
-                                  planar_stability=planar)  # fmt: skip
+                                  planar_stability=planar, stability="choice")  # fmt: skip
     solves = len(response.branch.omega) + n_omega
     if response.solver_failed.any():
         where = _frequencies_text(omega, response.solver_failed)

@@ -239,9 +239,49 @@ class BallHarmonicBalance(HarmonicBalance):
 
         return generator
 
+    def with_stability(self, orbits):
+        """The same orbits with their in-plane Floquet multipliers and ``stable``.
+
+        For orbits described without them (``stability=False``, or
+        ``frequency_response(..., stability="choice")``); each orbit's multipliers are
+        those :meth:`orbits` gives it (the same arithmetic, orbit by orbit).
+        """
+        if not orbits:
+            return []
+        z = np.array([orbit.coefficients.ravel() for orbit in orbits])
+        omega = np.array([orbit.omega for orbit in orbits])
+        results = floquet_batch(self.variational_generator_batch(z, omega), 2 * np.pi / omega,
+                                self.magnus_steps)  # fmt: skip
+        return [
+            dataclasses.replace(orbit, multipliers=result.multipliers, stable=result.stable)
+            for orbit, result in zip(orbits, results, strict=True)
+        ]
+
     def orbit(self, z, omega):
         """Describe the orbit with coefficients ``z``: extremes, friction, reaction, stability."""
         return self.orbits(np.asarray(z, dtype=float)[None], [omega])[0]
+
+    def measures(self, z, omega):
+        """What :meth:`orbits` reads off the orbits ``z`` (b, 2 (2H+1)) at ``omega`` (b,),
+        as arrays (b,): ``x_amplitude``, ``eta_amplitude``, ``eta_max``, ``mu_max``,
+        ``normal_min`` and ``valid`` (the extremes over the fine phases, compiled; no
+        multipliers).
+
+        Returns
+        -------
+        dict of ndarray
+        """
+        signals = fourier_signals(self.coefficients(z), omega, self.fine_tau)
+        extremes = kernels.orbit_extremes(self._constants, *signals)
+        x_max, x_min, e_max, e_min, eta_max, normal_min, mu_max = extremes.T
+        return {
+            "x_amplitude": (x_max - x_min) / 2,
+            "eta_amplitude": (e_max - e_min) / 2,
+            "eta_max": eta_max,
+            "mu_max": mu_max,
+            "normal_min": normal_min,
+            "valid": (eta_max < np.pi / 2) & (normal_min > 0),
+        }
 
     def orbits(self, z, omega):
         """:meth:`orbit` of each row of ``z`` (b, 2 (2H+1)) at ``omega`` (b,), together.
@@ -254,13 +294,10 @@ class BallHarmonicBalance(HarmonicBalance):
         omega = np.asarray(omega, dtype=float)
         if not len(omega):
             return []
-        # the extremes over the fine phases, compiled
-        signals = fourier_signals(self.coefficients(z), omega, self.fine_tau)
-        extremes = kernels.orbit_extremes(self._constants, *signals)
-        x_max, x_min, e_max, e_min, eta_max, normal_min, mu_max = extremes.T
-        valid = (eta_max < np.pi / 2) & (normal_min > 0)
-        x_amplitude = (x_max - x_min) / 2
-        eta_amplitude = (e_max - e_min) / 2
+        read = self.measures(z, omega)
+        x_amplitude, eta_amplitude = read["x_amplitude"], read["eta_amplitude"]
+        eta_max, mu_max, normal_min, valid = (read[k] for k in ("eta_max", "mu_max",
+                                                               "normal_min", "valid"))  # fmt: skip
         unknown = np.full(4, np.nan + 0j)
         stability = [SimpleNamespace(multipliers=unknown, stable=False)] * len(omega)
         if self.stability:
@@ -469,6 +506,9 @@ class FrequencyResponse:
     planar_stable : ndarray of bool
         The ball stays in its plane there (``out_of_plane_multiplier`` < 1); ``stable``
         says the same of the in-plane perturbations.
+    stability_known : ndarray of bool
+        The selected orbit's in-plane multipliers were computed (everywhere but with
+        ``frequency_response(..., stability="choice")``).
     """
 
     omega: np.ndarray
@@ -484,6 +524,7 @@ class FrequencyResponse:
     branch: ResponseBranch
     out_of_plane_multiplier: np.ndarray
     planar_stable: np.ndarray
+    stability_known: np.ndarray
 
     @property
     def valid(self):
@@ -573,11 +614,8 @@ def _hermite_parameters(w0, m0, w1, m1, omega):
 
 
 def _orbits_on(hb, curve, omega, max_iter=30):
-    """All solutions of the curve at each frequency of ``omega``: Newton from each crossing.
-
-    Every segment of the curve that crosses a frequency gives a start (cubic Hermite
-    interpolation); all starts are solved together (:meth:`HarmonicBalance.solve_batch`),
-    repeated solutions at a frequency are dropped, and the rest are described together.
+    """All solutions of the curve at each frequency of ``omega``, described together
+    (:func:`_solutions_on`, :meth:`BallHarmonicBalance.orbits`).
 
     Returns
     -------
@@ -586,9 +624,32 @@ def _orbits_on(hb, curve, omega, max_iter=30):
     failures : list of list of str
         Per frequency, the messages of the Newton solves that failed.
     """
-    w = curve.omega
-    crossings = [(i, j) for i, omega_i in enumerate(omega)
-                 for j in np.flatnonzero((w[:-1] - omega_i) * (w[1:] - omega_i) <= 0)]  # fmt: skip
+    found, failures = _solutions_on(hb, curve, omega, max_iter)
+    flat = [(i, z) for i in range(len(omega)) for z in found[i]]
+    described = hb.orbits(np.array([z for _, z in flat]), omega[[i for i, _ in flat]])
+    orbits = [[] for _ in omega]
+    for (i, _), orbit in zip(flat, described, strict=True):
+        orbits[i].append(orbit)
+    return orbits, failures
+
+
+def _solutions_on(hb, curve, omega, max_iter=30):
+    """All solutions of the curve at each frequency of ``omega``: Newton from each crossing.
+
+    Every segment of the curve that crosses a frequency gives a start (cubic Hermite
+    interpolation); all starts are solved together (:meth:`HarmonicBalance.solve_batch`)
+    and repeated solutions at a frequency are dropped.
+
+    Returns
+    -------
+    found : list of list of ndarray
+        Per frequency, the unknowns z of each solution.
+    failures : list of list of str
+        Per frequency, the messages of the Newton solves that failed.
+    """
+    w, targets = curve.omega, np.asarray(omega, dtype=float)[:, None]
+    # (frequency, segment) pairs in the order of the frequencies, then of the segments
+    crossings = list(zip(*np.nonzero((w[:-1] - targets) * (w[1:] - targets) <= 0), strict=True))
     guesses = (_hermite_guesses(curve, [j for _, j in crossings], omega[[i for i, _ in crossings]])
                if crossings else [])  # fmt: skip
     starts = [(i, z) for (i, _), z in zip(crossings, guesses, strict=True)]
@@ -605,12 +666,36 @@ def _orbits_on(hb, curve, omega, max_iter=30):
             scale = 1e-7 * max(1.0, np.max(np.abs(z)))
             if not any(np.max(np.abs(z - other)) < scale for other in found[i]):
                 found[i].append(z)
-    flat = [(i, z) for i in range(len(omega)) for z in found[i]]
-    described = hb.orbits(np.array([z for _, z in flat]), omega[[i for i, _ in flat]])
-    orbits = [[] for _ in omega]
-    for (i, _), orbit in zip(flat, described, strict=True):
-        orbits[i].append(orbit)
-    return orbits, failures
+    return found, failures
+
+
+def _decisive_stability(hb, orbits_on):
+    """The in-plane multipliers of the orbits whose stability decides the choice of orbit.
+
+    Those at frequencies with several orbits, and those unstable out of their plane
+    (whether a stable orbit leaves its plane), in one batch.
+
+    Returns
+    -------
+    orbits_on : list of list of PeriodicOrbit
+        The same orbits, those multipliers filled in.
+    known : ndarray of bool
+        Per frequency, the stability of every orbit there is known.
+    """
+
+    def decisive(orbits, orbit):
+        leaves_plane = orbit.out_of_plane_multipliers is not None and not orbit.planar_stable
+        return len(orbits) > 1 or leaves_plane
+
+    picked = [(i, k) for i, orbits in enumerate(orbits_on) for k, orbit in enumerate(orbits)
+              if decisive(orbits, orbit)]  # fmt: skip
+    orbits_on = [list(orbits) for orbits in orbits_on]
+    described = hb.with_stability([orbits_on[i][k] for i, k in picked])
+    for (i, k), orbit in zip(picked, described, strict=True):
+        orbits_on[i][k] = orbit
+    known = np.array([all(decisive(orbits, o) for o in orbits) for orbits in orbits_on],
+                     dtype=bool)  # fmt: skip
+    return orbits_on, known
 
 
 def _orbit_status(orbit):
@@ -625,7 +710,7 @@ def _orbit_status(orbit):
 
 
 def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max_iter=30,
-                       planar_stability=True, **steady_options):  # fmt: skip
+                       planar_stability=True, stability="all", **steady_options):  # fmt: skip
     """Periodic response reached from rest at each frequency, by harmonic balance.
 
     The solution curve is followed by pseudo-arclength continuation from well
@@ -654,6 +739,15 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
     planar_stability : bool
         Compute the out-of-plane Floquet multipliers of each orbit (whether the ball
         stays in its plane); without it ``out_of_plane_multiplier`` is NaN.
+    stability : {"all", "choice"}
+        Whose in-plane Floquet multipliers are computed. ``"all"`` (default): every
+        orbit's. ``"choice"``: without ``check_from_rest`` only those that decide
+        something (every orbit at a frequency with several, every orbit unstable out
+        of its plane, and the selected orbits at the largest carrier amplitude and its
+        two neighbours, where :func:`response_extreme` refines the peak), so the
+        amplitudes, the peak and the choice of orbit are those of ``"all"``; ``stable``
+        is False where ``stability_known`` is False. With ``check_from_rest`` every
+        orbit's stability decides whether to integrate, and all are computed.
     **steady_options
         Passed to :func:`bva_lib.steady_state` for those checks (default
         ``max_periods=800``; a motion that has not settled by then, such as a
@@ -673,7 +767,10 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
     steady_options = {"max_periods": 800, "rtol": 1e-8, "atol": 1e-10} | steady_options
     omega = validation.frequencies("omega", omega)
     max_iter = validation.count("max_iter", max_iter, 1)
-    hb = BallHarmonicBalance(params, harmonics=harmonics, out_of_plane=planar_stability)
+    stability = validation.choice("stability", stability, ("all", "choice"))
+    lazy = stability == "choice" and not check_from_rest
+    hb = BallHarmonicBalance(params, harmonics=harmonics, out_of_plane=planar_stability,
+                             stability=not lazy)  # fmt: skip
     # follow the curve from well below to well above the resonances, where the response is
     # small and unique, so every fold in between is passed
     resonances = (params.omega0, params.omega_abs)
@@ -682,6 +779,8 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
     curve = branch(hb, low, high, describe=False)
     columns = {k: np.full(omega.shape, np.nan) for k in ("x", "eta", "mu", "normal", "plane")}
     stable = np.zeros(omega.shape, dtype=bool)
+    known = np.full(omega.shape, not lazy)
+    chosen_orbits = [None] * len(omega)
     status = np.full(omega.shape, SOLVER_FAILED, dtype=object)
     messages = [""] * len(omega)
     coexisting = np.zeros(omega.shape, dtype=bool)
@@ -697,6 +796,8 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
         orbits_on, failures_on = _orbits_on(hb, curve, omega, max_iter)
     else:
         orbits_on, failures_on = [[] for _ in omega], [[curve.message] for _ in omega]
+    if lazy:
+        orbits_on, known = _decisive_stability(hb, orbits_on)
     for i, w in enumerate(omega):
         orbits, failures = orbits_on[i], failures_on[i]
         all_orbits.append(orbits)
@@ -735,11 +836,22 @@ def frequency_response(params, omega, *, harmonics=10, check_from_rest=True, max
         else:
             status[i], messages[i] = state, sentence
         stable[i] = chosen.stable
+        chosen_orbits[i] = chosen
+    if lazy:  # the selected orbits around the largest amplitude, for response_extreme
+        values = np.where(status == OK, columns["x"], np.nan)
+        top = int(np.nanargmax(values)) if np.isfinite(values).any() else 0
+        around = [j for j in range(max(top - 1, 0), min(top + 2, len(omega)))
+                  if chosen_orbits[j] is not None and not known[j]]  # fmt: skip
+        for j, orbit in zip(around, hb.with_stability([chosen_orbits[j] for j in around]),
+                            strict=True):  # fmt: skip
+            all_orbits[j] = [orbit if o is chosen_orbits[j] else o for o in all_orbits[j]]
+            stable[j], known[j] = orbit.stable, True
     return FrequencyResponse(
         omega=omega, x_amplitude=columns["x"], eta_amplitude=columns["eta"],
         mu_max=columns["mu"], normal_min=columns["normal"], stable=stable, status=status,
         messages=messages, coexisting=coexisting, orbits=all_orbits, branch=curve,
         out_of_plane_multiplier=columns["plane"], planar_stable=columns["plane"] < 1.0,
+        stability_known=known,
     )  # fmt: skip
 
 
@@ -830,12 +942,15 @@ def response_extreme(params, response, quantity="x_amplitude", *, harmonics=10, 
     hb = BallHarmonicBalance(params, harmonics=harmonics, out_of_plane=False, stability=False)
 
     def negated(w):
-        orbits, _ = _orbits_on(hb, response.branch, np.array([w]))
-        near = [o for o in orbits[0] if o.valid]
-        if not near:  # no orbit in the domain here: worse than the grid's extreme (finite,
-            return -sign * grid_value + abs(grid_value) + 1.0  # which Brent's search needs)
-        nearest = min(near, key=lambda o: abs(getattr(o, quantity) - grid_value))
-        return -sign * getattr(nearest, quantity)
+        found, _ = _solutions_on(hb, response.branch, np.array([w]))
+        values = np.array([])
+        if found[0]:
+            read = hb.measures(np.array(found[0]), np.full(len(found[0]), w))
+            values = read[quantity][read["valid"]]
+        if not values.size:  # no orbit in the domain here: worse than the grid's extreme
+            return -sign * grid_value + abs(grid_value) + 1.0  # (finite, as Brent's needs)
+        nearest = values[np.argmin(np.abs(values - grid_value))]
+        return -sign * float(nearest)
 
     low, high = sorted((float(omega[i - 1]), float(omega[i + 1])))
     found = minimize_scalar(negated, bounds=(low, high), method="bounded",

@@ -91,9 +91,16 @@ def cross(a, b):
 
 def _vector(a, b, c):
     """The components a, b, c (broadcast against each other) as vectors, shape (..., 3)."""
+    if np.ndim(a) == np.ndim(b) == np.ndim(c) == 0:  # one state (solve_ivp's calls)
+        return np.array((a, b, c), dtype=float)
     out = np.empty(np.broadcast_shapes(np.shape(a), np.shape(b), np.shape(c)) + (3,))
     out[..., 0], out[..., 1], out[..., 2] = a, b, c
     return out
+
+
+def _dot(a, b):
+    """Sum of a * b over the last axis (``numpy.sum``'s reduction, without its wrapper)."""
+    return np.add.reduce(a * b, axis=-1)
 
 
 def chart(eta, psi):
@@ -176,9 +183,7 @@ def lagrange_accelerations(params, t, q, qd, omega, *, direction=0.0, spin=0.0):
     frequencies, dampings, k = _carrier(p)
     cos_a, sin_a = force_direction(direction)
     push = p.f0 * np.sin(omega * np.asarray(t, dtype=float)) * np.broadcast_to(1.0, shape)
-    positions = np.stack(np.broadcast_arrays(x, y), axis=-1)[..., :k]
-    rates = np.stack(np.broadcast_arrays(xd, yd), axis=-1)[..., :k]
-    loads = np.stack([push * cos_a, push * sin_a], axis=-1)[..., :k]
+    positions, rates, loads = (x, y)[:k], (xd, yd)[:k], (push * cos_a, push * sin_a)[:k]
     n = k + 2
     a = np.zeros(shape + (n, n))
     b = np.zeros(shape + (n,))
@@ -187,8 +192,8 @@ def lagrange_accelerations(params, t, q, qd, omega, *, direction=0.0, spin=0.0):
         a[..., i, i] = 1 + p.nu
         a[..., i, k] = p.nu * p.rbar * u_e[..., i]
         a[..., i, k + 1] = p.nu * p.rbar * u_p[..., i]
-        b[..., i] = (loads[..., i] - 2 * dampings[i] * rates[..., i]
-                     - frequencies[i] ** 2 * positions[..., i]
+        b[..., i] = (loads[i] - 2 * dampings[i] * rates[i]
+                     - frequencies[i] ** 2 * positions[i]
                      - p.nu * p.rbar * velocity_part[..., i])  # fmt: skip
     # ball rows: u_j . (X'' + 1.4 rbar (u_eta eta'' + u_psi psi'' + velocity part) + ...) = 0
     gyroscopic = 0.4 * spin * cross(u, u_dot)
@@ -197,9 +202,9 @@ def lagrange_accelerations(params, t, q, qd, omega, *, direction=0.0, spin=0.0):
     for row, u_j in ((k, u_e), (k + 1, u_p)):
         for i in range(k):
             a[..., row, i] = u_j[..., i]
-        a[..., row, k] = 1.4 * p.rbar * np.sum(u_j * u_e, axis=-1)
-        a[..., row, k + 1] = 1.4 * p.rbar * np.sum(u_j * u_p, axis=-1)
-        b[..., row] = -np.sum(u_j * rest, axis=-1)
+        a[..., row, k] = 1.4 * p.rbar * _dot(u_j, u_e)
+        a[..., row, k + 1] = 1.4 * p.rbar * _dot(u_j, u_p)
+        b[..., row] = -_dot(u_j, rest)
     solved = np.linalg.solve(a, b[..., None])[..., 0]
     out = np.zeros(shape + (4,))
     out[..., 0] = solved[..., 0]
@@ -364,6 +369,7 @@ def newton_euler_rhs(params, omega, *, direction=0.0):
     n = k + 3
     matrix = np.zeros((n, n))
     matrix[:k, :k] = np.eye(k)
+    nu_eye, ball_eye, eye = p.nu * np.eye(k), 3.5 * np.eye(3), np.eye(k)  # made once
 
     def rhs(t, state):
         position, rate = state[:k], state[k : 2 * k]
@@ -373,13 +379,13 @@ def newton_euler_rhs(params, omega, *, direction=0.0):
         u_dot = rho_dot / p.rbar
         a = matrix.copy()
         # carrier rows: X''_h + nu f_h = a_f - 2 n X' - omega0^2 X + 2 nu n_eta rho'_h
-        a[:k, k : k + k] += p.nu * np.eye(k)
+        a[:k, k : k + k] += nu_eye
         b = np.empty(n)
         b[:k] = (p.f0 * math.sin(omega * t) * load - 2 * dampings * rate
                  - frequencies**2 * position + 2 * p.nu * p.n_eta * rho_dot[:k])  # fmt: skip
         # ball rows: 3.5 f - 2.5 u (u . f) - X''_3 = g e_z + 2 n_eta rho' + u' x Omega
-        a[k:, k:] = 3.5 * np.eye(3) - 2.5 * np.outer(u, u)
-        a[k : k + k, :k] -= np.eye(k)
+        a[k:, k:] = ball_eye - 2.5 * np.outer(u, u)
+        a[k : k + k, :k] -= eye
         b[k:] = 2 * p.n_eta * rho_dot + cross(u_dot, scaled)
         b[k + 2] += p.g
         solved = np.linalg.solve(a, b)
