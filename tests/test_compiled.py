@@ -369,6 +369,9 @@ def test_the_compiled_signals_and_floquet_generator_are_the_generic_ones(params)
     each = np.broadcast_to(hb.fine_tau, (len(stack), hb.fine_tau.size))
     spread = fourier_signals(hb.coefficients(stack), frequencies, each)
     np.testing.assert_array_equal(np.array(common), np.array(spread))
+    constant = fourier_signals(np.full((2, 2, 1), 0.5), [1.0, 2.0], hb.fine_tau)  # no harmonic
+    np.testing.assert_array_equal(np.array(constant)[0], 0.5)
+    np.testing.assert_array_equal(np.array(constant)[1:], 0.0)
     assert np.array(fourier_signals(hb.coefficients(stack[:0]), frequencies[:0],
                                     hb.fine_tau)).shape == (3, 2, 0, hb.fine_tau.size)  # fmt: skip
     got = hb.variational_generator_batch(stack, frequencies)(times)

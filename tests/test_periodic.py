@@ -251,8 +251,14 @@ def test_stability_only_where_it_decides_gives_the_same_response(params):
             if len(orbits_full) > 1 or not a.planar_stable:
                 assert a.stable == b.stable
                 np.testing.assert_array_equal(a.multipliers, b.multipliers)
+    # whether a stable orbit leaves the plane (nonlinear_peak(..., planar=True)) is known
+    leaves = [[o.stable and not o.planar_stable for o in orbits] for orbits in full.orbits]
+    assert leaves == [[o.stable and not o.planar_stable for o in orbits]
+                      for orbits in lazy.orbits]  # fmt: skip
     if params is FOLDING:
         assert lazy.coexisting.any() and not known.all()
+    if params is PAPER:  # near 1.32 rad/s the planar orbit is unstable out of its plane
+        assert any(not o.planar_stable for orbits in full.orbits for o in orbits)
 
 
 def test_stability_choice_is_checked_and_complete_when_integrating_from_rest():

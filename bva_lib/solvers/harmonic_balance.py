@@ -35,7 +35,8 @@ def _fourier_signals(c, omega, phase, q, qd, qdd):
     # phase (b, k), or (1, k) for phases common to every orbit (their table made once)
     n_orbits, n_dof, nc = c.shape
     harmonics, n_phases = (nc - 1) // 2, phase.shape[1]
-    cos_j, sin_j = np.empty((harmonics + 1, n_phases)), np.empty((harmonics + 1, n_phases))
+    rows = max(harmonics, 1) + 1  # row 1 holds cos tau and sin tau, even with no harmonic
+    cos_j, sin_j = np.empty((rows, n_phases)), np.empty((rows, n_phases))
     for b in range(n_orbits):
         if b < phase.shape[0]:
             for k in range(n_phases):

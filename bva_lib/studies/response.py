@@ -136,7 +136,8 @@ class BallHarmonicBalance(HarmonicBalance):
     stability : bool
         Describe orbits with their in-plane Floquet multipliers (default). Without,
         ``multipliers`` is NaN and ``stable`` False: for refinements between orbits
-        already known to be stable, where only amplitudes and forces are read.
+        already known to be stable, where only amplitudes and forces are read, and for
+        computing the multipliers later where they are needed (:meth:`with_stability`).
     """
 
     def __init__(self, params, harmonics=10, samples=None, fine=512, magnus_steps=64,
@@ -485,7 +486,8 @@ class FrequencyResponse:
     normal_min : ndarray
         Smallest normal reaction per ball weight.
     stable : ndarray of bool
-        The selected periodic orbit is stable (Floquet).
+        The selected periodic orbit is stable (Floquet); False where
+        ``stability_known`` is False.
     status : ndarray of str
         Per frequency: ``"ok"``; ``"equator"`` or ``"detached"`` (the ball leaves the
         model's domain, on the orbit or in the transient from rest); or
@@ -901,8 +903,10 @@ def response_extreme(params, response, quantity="x_amplitude", *, harmonics=10, 
     params : Params
         The system the response was computed for.
     response : FrequencyResponse
-        From :func:`frequency_response` with the same ``harmonics``.
-    quantity : str
+        From :func:`frequency_response` with the same ``harmonics``. With
+        ``stability="choice"`` only the largest ``x_amplitude`` is sure to be refined:
+        elsewhere the neighbours' stability may be unknown, and the grid's value is
+        returned.
         ``"x_amplitude"`` (m), ``"eta_amplitude"`` (rad) or ``"mu_max"`` (-), whose
         largest value is sought, or ``"normal_min"`` (per m g), whose smallest is.
     harmonics : int
@@ -1045,7 +1049,8 @@ def out_of_plane_band(params, response, *, harmonics=10, xtol=1e-6):
         The system the response was computed for.
     response : FrequencyResponse
         From :func:`frequency_response` with the same ``harmonics`` and the out-of-plane
-        multipliers computed (``planar_stability=True``, the default).
+        multipliers computed (``planar_stability=True``, the default). An edge is refined
+        only between orbits known to be stable (not with ``stability="choice"``).
     harmonics : int
         Harmonics of the harmonic balance the response was computed with.
     xtol : float
