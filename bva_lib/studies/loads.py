@@ -1,0 +1,283 @@
+"""The linear response to ground motion: base excitation and a stationary random earthquake.
+
+The carrier's support moves with a ground acceleration a_g(t); x is the carrier's
+displacement relative to the ground. The carrier row (the horizontal momentum of
+carrier and ball, per carrier mass) and the ball row (its centre along the tangent, per
+ball mass) of :mod:`bva_lib.system.model` gain the ground's share of the accelerations::
+
+    (1 + nu) (x'' + a_g) - nu rbar cos(eta) eta'' = ...      (as for the force)
+    -cos(eta) (x'' + a_g) + 1.4 rbar eta''        = ...
+
+so that, linearised about rest, M q'' + C q' + K q = -M (1, 0) a_g with the matrices of
+:func:`bva_lib.system.model.linearisation`: the load is the first column of the mass
+matrix, (1 + nu, -1), with its sign changed. With q = 1.4 rbar eta this is exactly a
+tuned mass damper under base excitation, primary mass M + 2m/7 and absorber 5m/7
+(:func:`bva_lib.studies.optimal.equivalent_tmd`), which is one of the two routes the
+tests take; Warburton's optimum of that damper for white-noise ground acceleration is
+the other.
+
+The earthquake is a stationary Kanai-Tajimi acceleration: white noise on the bedrock
+filtered by the soil layer. The variances of the response come from two independent
+routes: the integral of the transfer function's square against the spectrum
+(:func:`spectral_variances`), and the Lyapunov equation of the structure with the soil
+filter appended as two more states (:func:`lyapunov_variances`).
+
+Spectral densities are one-sided, over omega >= 0 in rad/s: a signal of spectrum S has
+variance the integral of S from 0 to infinity.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import quad
+from scipy.linalg import solve_continuous_lyapunov
+
+from ..system import validation
+from ..system.model import linearisation
+
+__all__ = [
+    "KanaiTajimi",
+    "base_transfer",
+    "kanai_tajimi",
+    "spectral_variances",
+    "lyapunov_variances",
+    "white_noise_variance",
+    "base_h2_tuning",
+    "RESPONSES",
+]
+
+RESPONSES = ("x", "eta", "absolute_acceleration")
+"""The responses whose variances the routes give: the carrier's displacement relative to
+the ground (m), the ball's angle (rad), the carrier's absolute acceleration (m/s^2)."""
+
+
+@dataclass(frozen=True)
+class KanaiTajimi:
+    """A stationary Kanai-Tajimi ground acceleration.
+
+    One-sided spectral density of the ground acceleration, (m/s^2)^2 / (rad/s)::
+
+        S(omega) = s0 (omega_g^4 + 4 zeta_g^2 omega_g^2 omega^2)
+                   / ((omega_g^2 - omega^2)^2 + 4 zeta_g^2 omega_g^2 omega^2)
+
+    Attributes
+    ----------
+    s0 : float
+        One-sided intensity of the bedrock's white noise, (m/s^2)^2 / (rad/s), > 0.
+    omega_g : float
+        The soil layer's frequency, rad/s, > 0 (about 15.6 rad/s for firm ground).
+    zeta_g : float
+        The soil layer's damping ratio, in (0, 1] (about 0.6 for firm ground).
+    """
+
+    s0: float
+    omega_g: float
+    zeta_g: float
+
+    def __post_init__(self):
+        validation.real("s0", self.s0, low=0.0, low_open=True, unit="(m/s^2)^2/(rad/s)")
+        validation.real("omega_g", self.omega_g, low=0.0, low_open=True, unit="rad/s")
+        validation.real("zeta_g", self.zeta_g, low=0.0, high=1.0, low_open=True)
+
+
+def kanai_tajimi(spectrum, omega):
+    """The one-sided spectral density of a :class:`KanaiTajimi` ground acceleration.
+
+    Parameters
+    ----------
+    spectrum : KanaiTajimi
+    omega : array_like
+        Frequencies, rad/s (>= 0).
+
+    Returns
+    -------
+    ndarray
+        (m/s^2)^2 / (rad/s), the shape of ``omega``.
+    """
+    omega = validation.frequencies("omega", omega, allow_zero=True)
+    wg, zg = spectrum.omega_g, spectrum.zeta_g
+    filtered = 4 * zg**2 * wg**2 * omega**2
+    return spectrum.s0 * (wg**4 + filtered) / ((wg**2 - omega**2) ** 2 + filtered)
+
+
+def base_transfer(params, omega):
+    """Linear steady-state responses per unit harmonic ground acceleration.
+
+    For a_g = Re(A e^{i omega t}) the responses are Re(H A e^{i omega t}).
+
+    Parameters
+    ----------
+    params : Params
+    omega : array_like
+        Frequencies, rad/s (>= 0).
+
+    Returns
+    -------
+    dict of ndarray of complex
+        ``"x"`` (m per m/s^2, the carrier relative to the ground), ``"eta"`` (rad per
+        m/s^2) and ``"absolute_acceleration"`` (the carrier's, per unit ground
+        acceleration: x'' + a_g), each the shape of ``omega``.
+    """
+    omega = validation.frequencies("omega", omega, allow_zero=True)
+    mass, damping, stiffness, _ = linearisation(params)
+    load = -mass[:, 0]
+    w = omega.reshape(-1, 1, 1)
+    dynamic = -(w**2) * mass + 1j * w * damping + stiffness
+    q = np.linalg.solve(dynamic, np.broadcast_to(load, (len(w), 2))[..., None])[..., 0]
+    x, eta = q[:, 0].reshape(omega.shape), q[:, 1].reshape(omega.shape)
+    return {"x": x, "eta": eta, "absolute_acceleration": 1.0 - omega**2 * x}
+
+
+def _state_space(params, spectrum):
+    """dy/dt = A y + B w for the structure on the soil filter, w the bedrock's noise.
+
+    The filter s'' + 2 zeta_g omega_g s' + omega_g^2 s = -w gives the ground
+    acceleration a_g = s'' + w = -(2 zeta_g omega_g s' + omega_g^2 s).
+
+    Returns
+    -------
+    a : ndarray, shape (6, 6)
+    b : ndarray, shape (6, 1)
+    rows : dict of ndarray, shape (6,)
+        ``c`` with response = c @ y for each of :data:`RESPONSES`.
+    """
+    mass, damping, stiffness, _ = linearisation(params)
+    inverse, load = np.linalg.inv(mass), -mass[:, 0]
+    wg, zg = spectrum.omega_g, spectrum.zeta_g
+    ground = np.zeros(6)  # a_g = ground @ y
+    ground[4], ground[5] = -(wg**2), -2 * zg * wg
+    a = np.zeros((6, 6))
+    a[:2, 2:4] = np.eye(2)
+    a[2:4, :2] = -inverse @ stiffness
+    a[2:4, 2:4] = -inverse @ damping
+    a[2:4] += np.outer(inverse @ load, ground)
+    a[4, 5] = 1.0
+    a[5] = ground
+    b = np.zeros((6, 1))
+    b[5, 0] = -1.0
+    rows = {"x": np.eye(6)[0], "eta": np.eye(6)[1]}
+    rows["absolute_acceleration"] = a[2] + ground  # x'' + a_g
+    return a, b, rows
+
+
+def lyapunov_variances(params, spectrum):
+    """Stationary variances of the linear responses to a Kanai-Tajimi earthquake, exactly.
+
+    The structure with the soil filter appended (six states) is driven by the bedrock's
+    white noise of one-sided intensity s0, that is of intensity pi s0 in
+    dy = A y dt + B dW; the covariance solves A P + P A^T + pi s0 B B^T = 0.
+
+    Parameters
+    ----------
+    params : Params
+        The carrier must be damped, or the absorber coupled and damped (an undamped mode
+        has no stationary variance).
+    spectrum : KanaiTajimi
+
+    Returns
+    -------
+    dict of float
+        The variance of each of :data:`RESPONSES`: m^2, rad^2, (m/s^2)^2.
+
+    Raises
+    ------
+    ValueError
+        If the structure has an undamped mode.
+    """
+    a, b, rows = _state_space(params, spectrum)
+    if np.max(np.linalg.eigvals(a).real) >= 0:
+        raise ValueError(
+            "lyapunov_variances: the structure has an undamped mode (need n_x > 0, "
+            "or nu > 0 and n_eta > 0): no stationary variance"
+        )
+    covariance = solve_continuous_lyapunov(a, -math.pi * spectrum.s0 * (b @ b.T))
+    return {name: float(row @ covariance @ row) for name, row in rows.items()}
+
+
+def spectral_variances(params, spectrum, *, rtol=1e-10):
+    """The same variances as :func:`lyapunov_variances`, by integration over frequency.
+
+    Integrates |H(omega)|^2 S(omega) from 0 to infinity (adaptive quadrature,
+    :func:`scipy.integrate.quad`, split at the structure's and the soil's resonances).
+
+    Parameters
+    ----------
+    params : Params
+    spectrum : KanaiTajimi
+    rtol : float
+        Relative tolerance of each integral.
+
+    Returns
+    -------
+    dict of float
+    """
+    rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
+    mass, damping, stiffness, _ = linearisation(params)
+    modes = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(mass, stiffness))))
+    breaks = sorted({0.0, *[float(w) for w in modes if w > 0], spectrum.omega_g})
+    out = {}
+    for name in RESPONSES:
+
+        def integrand(w, name=name):
+            return float(abs(base_transfer(params, [w])[name][0]) ** 2
+                         * kanai_tajimi(spectrum, [w])[0])  # fmt: skip
+
+        total = 0.0
+        for low, high in zip(breaks[:-1], breaks[1:], strict=True):
+            total += quad(integrand, low, high, epsrel=rtol, epsabs=0.0, limit=400)[0]
+        total += quad(integrand, breaks[-1], np.inf, epsrel=rtol, epsabs=0.0, limit=400)[0]
+        out[name] = total
+    return out
+
+
+def white_noise_variance(params, s0=1.0):
+    """Stationary variance of x under white-noise ground acceleration, exactly, m^2.
+
+    Parameters
+    ----------
+    params : Params
+    s0 : float
+        One-sided intensity of the ground acceleration, (m/s^2)^2 / (rad/s), > 0.
+
+    Returns
+    -------
+    float
+        The integral of |H_x(omega)|^2 s0 from 0 to infinity, from the Lyapunov equation
+        of the structure (four states, noise intensity pi s0).
+    """
+    s0 = validation.real("s0", s0, low=0.0, low_open=True, unit="(m/s^2)^2/(rad/s)")
+    mass, damping, stiffness, _ = linearisation(params)
+    inverse = np.linalg.inv(mass)
+    a = np.zeros((4, 4))
+    a[:2, 2:] = np.eye(2)
+    a[2:, :2] = -inverse @ stiffness
+    a[2:, 2:] = -inverse @ damping
+    b = np.zeros((4, 1))
+    b[2:, 0] = inverse @ -mass[:, 0]
+    if np.max(np.linalg.eigvals(a).real) >= 0:
+        raise ValueError(
+            "white_noise_variance: the structure has an undamped mode (need n_x > 0, "
+            "or nu > 0 and n_eta > 0): no stationary variance"
+        )
+    return float(solve_continuous_lyapunov(a, -math.pi * s0 * (b @ b.T))[0, 0])
+
+
+def base_h2_tuning(params):
+    """The absorber setting (rbar, n_eta) of least x variance under white ground acceleration.
+
+    Nelder-Mead in (log rbar, log n_eta) on :func:`white_noise_variance`, from the
+    system's own setting and from Den Hartog's equal peaks of the equivalent damper
+    (the optimum for a harmonic force). For an undamped carrier the result is
+    Warburton's closed form for a damper under base excitation (a test checks it).
+
+    Returns
+    -------
+    (float, float)
+        rbar (m) and n_eta (1/s).
+    """
+    from .optimal import _closed_form, _optimise
+
+    starts = [(params.rbar, params.n_eta), _closed_form(params, "den_hartog")]
+    rbar, n_eta = _optimise(params, white_noise_variance, starts)
+    return float(rbar), float(n_eta)

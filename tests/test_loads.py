@@ -1,0 +1,122 @@
+"""Ground motion: the linear base-excitation responses against independent routes."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from reference import OTHER
+
+from bva_lib import PAPER
+from bva_lib.studies import loads
+from bva_lib.studies.optimal import equivalent_tmd
+
+FIRM = loads.KanaiTajimi(s0=0.01, omega_g=15.6, zeta_g=0.6)  # firm soil
+SOFT = loads.KanaiTajimi(s0=0.02, omega_g=1.5, zeta_g=0.2)  # soft soil near the tower's mode
+
+
+def _tmd_under_base_excitation(params, omega):
+    """The primary's displacement relative to the ground of the equivalent tuned mass
+    damper, per unit harmonic ground acceleration, written out here:
+
+        u'' + 2 zp wp u' + wp^2 u - mu (2 za wa v' + wa^2 v) = -a_g
+        v'' + 2 za wa v' + wa^2 v = -(u'' + a_g)      (v: absorber relative to primary)
+    """
+    t = equivalent_tmd(params)
+    wp, wa = t.primary_frequency, t.frequency_ratio * t.primary_frequency
+    zp, za, mu = t.primary_damping, t.absorber_damping, t.mass_ratio
+    out = []
+    for w in np.atleast_1d(omega):
+        primary = wp**2 - w**2 + 2j * zp * wp * w
+        absorber = wa**2 - w**2 + 2j * za * wa * w
+        spring = wa**2 + 2j * za * wa * w
+        matrix = np.array([[primary, -mu * spring], [-(w**2), absorber]])
+        out.append(np.linalg.solve(matrix, [-1.0, -1.0])[0])
+    return np.array(out)
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
+def test_base_transfer_is_that_of_the_equivalent_tuned_mass_damper(params):
+    omega = np.linspace(0.0, 3.0 * params.omega0, 301)
+    got = loads.base_transfer(params, omega)
+    np.testing.assert_allclose(got["x"], _tmd_under_base_excitation(params, omega),
+                               rtol=1e-11, atol=1e-14)  # fmt: skip
+    np.testing.assert_allclose(got["absolute_acceleration"], 1 - omega**2 * got["x"])
+
+
+def test_base_transfer_static_limit():
+    # at omega = 0 the ground's steady acceleration is carried by the springs: the whole
+    # mass (1 + nu) M on the carrier's spring, the ball tilted until g eta = a_g
+    got = loads.base_transfer(PAPER, [0.0])
+    assert got["x"][0] == pytest.approx(-(1 + PAPER.nu) / PAPER.omega0**2, rel=1e-13)
+    assert got["eta"][0] == pytest.approx(1 / PAPER.g, rel=1e-13)
+    assert got["absolute_acceleration"][0] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("spectrum", [FIRM, SOFT], ids=["firm", "soft"])
+@pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
+def test_spectral_integral_and_lyapunov_equation_agree(params, spectrum):
+    exact = loads.lyapunov_variances(params, spectrum)
+    integrated = loads.spectral_variances(params, spectrum)
+    assert set(exact) == set(integrated) == set(loads.RESPONSES)
+    for name in loads.RESPONSES:
+        assert exact[name] > 0
+        assert integrated[name] == pytest.approx(exact[name], rel=1e-8), name
+
+
+def test_white_noise_is_the_limit_of_a_stiff_soil():
+    # a soil filter far above the structure passes the bedrock's noise unchanged
+    stiff = loads.KanaiTajimi(s0=0.01, omega_g=2000.0, zeta_g=0.7)
+    got = loads.lyapunov_variances(PAPER, stiff)["x"]
+    assert got == pytest.approx(loads.white_noise_variance(PAPER, 0.01), rel=1e-5)
+
+
+@pytest.mark.parametrize("nu", [0.05, 0.15])
+def test_base_h2_tuning_of_an_undamped_carrier_is_warburtons(nu):
+    params = dataclasses.replace(PAPER, n_x=0.0, nu=nu)
+    rbar, n_eta = loads.base_h2_tuning(params)
+    tmd = equivalent_tmd(dataclasses.replace(params, rbar=rbar, n_eta=n_eta))
+    mu = tmd.mass_ratio
+    # Warburton (1982), base acceleration, white noise, least primary displacement
+    f_opt = math.sqrt(1 - mu / 2) / (1 + mu)
+    zeta_opt = math.sqrt(mu * (1 - mu / 4) / (4 * (1 + mu) * (1 - mu / 2)))
+    assert tmd.frequency_ratio == pytest.approx(f_opt, rel=1e-7)
+    assert tmd.absorber_damping == pytest.approx(zeta_opt, rel=1e-6)
+    # and it is not the optimum for a harmonic force (Den Hartog's frequency ratio)
+    assert abs(tmd.frequency_ratio - 1 / (1 + mu)) > 1e-3
+
+
+def test_kanai_tajimi_spectrum():
+    omega = np.array([0.0, FIRM.omega_g, 1e6])
+    got = loads.kanai_tajimi(FIRM, omega)
+    z = FIRM.zeta_g
+    assert got[0] == pytest.approx(FIRM.s0)
+    assert got[1] == pytest.approx(FIRM.s0 * (1 + 4 * z**2) / (4 * z**2))
+    assert got[2] < 1e-6 * FIRM.s0
+
+
+@pytest.mark.parametrize(
+    ("arguments", "name"),
+    [
+        ({"s0": -1.0, "omega_g": 15.6, "zeta_g": 0.6}, "s0"),
+        ({"s0": 0.01, "omega_g": 0.0, "zeta_g": 0.6}, "omega_g"),
+        ({"s0": 0.01, "omega_g": math.nan, "zeta_g": 0.6}, "omega_g"),
+        ({"s0": 0.01, "omega_g": 15.6, "zeta_g": 0.0}, "zeta_g"),
+        ({"s0": 0.01, "omega_g": 15.6, "zeta_g": 1.5}, "zeta_g"),
+    ],
+)
+def test_bad_spectra_are_refused(arguments, name):
+    with pytest.raises(ValueError, match=name):
+        loads.KanaiTajimi(**arguments)
+
+
+def test_bad_frequencies_and_undamped_structures_are_refused():
+    with pytest.raises(ValueError, match="omega"):
+        loads.base_transfer(PAPER, [-1.0])
+    with pytest.raises(ValueError, match="s0"):
+        loads.white_noise_variance(PAPER, 0.0)
+    undamped = dataclasses.replace(PAPER, n_x=0.0, n_eta=0.0)
+    for call in (lambda: loads.lyapunov_variances(undamped, FIRM),
+                 lambda: loads.white_noise_variance(undamped)):  # fmt: skip
+        with pytest.raises(ValueError, match="undamped mode"):
+            call()
