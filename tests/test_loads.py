@@ -120,3 +120,37 @@ def test_bad_frequencies_and_undamped_structures_are_refused():
                  lambda: loads.white_noise_variance(undamped)):  # fmt: skip
         with pytest.raises(ValueError, match="undamped mode"):
             call()
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
+def test_modes_are_those_of_the_equivalent_tuned_mass_damper(params):
+    # the eigenvalues of the damper's free vibration, written out here:
+    # [1 0; 1 1] (u'', v'') + C (u', v') + K (u, v) = 0
+    t = equivalent_tmd(params)
+    wp, wa = t.primary_frequency, t.frequency_ratio * t.primary_frequency
+    zp, za, mu = t.primary_damping, t.absorber_damping, t.mass_ratio
+    mass = np.array([[1.0, 0.0], [1.0, 1.0]])
+    damping = np.array([[2 * zp * wp, -2 * mu * za * wa], [0.0, 2 * za * wa]])
+    stiffness = np.array([[wp**2, -mu * wa**2], [0.0, wa**2]])
+    inverse = np.linalg.inv(mass)
+    a = np.block([[np.zeros((2, 2)), np.eye(2)], [-inverse @ stiffness, -inverse @ damping]])
+    want = sorted((v for v in np.linalg.eigvals(a) if v.imag > 0), key=abs)
+    modes = loads.modal_damping(params)
+    assert len(modes) == 2
+    for mode, value in zip(modes, want, strict=True):
+        assert mode.frequency == pytest.approx(abs(value), rel=1e-12)
+        assert mode.damped_frequency == pytest.approx(value.imag, rel=1e-12)
+        assert mode.damping_ratio == pytest.approx(-value.real / abs(value), rel=1e-10)
+        # the decrement of a free decay in the mode: ln of successive peaks of e^(lambda t)
+        period = 2 * math.pi / value.imag
+        assert mode.log_decrement == pytest.approx(-value.real * period, rel=1e-10)
+
+
+def test_the_ball_adds_damping_to_the_carriers_mode():
+    bare = loads.modal_damping(dataclasses.replace(PAPER, nu=0.0))
+    # uncoupled: the carrier's own mode at omega0 with n_x / omega0, and the ball's
+    carrier = min(bare, key=lambda m: abs(m.frequency - PAPER.omega0))
+    assert carrier.frequency == pytest.approx(PAPER.omega0, rel=1e-12)
+    assert carrier.damping_ratio == pytest.approx(PAPER.n_x / PAPER.omega0, rel=1e-12)
+    tuned = loads.modal_damping(PAPER)
+    assert all(m.damping_ratio > 2.5 * carrier.damping_ratio for m in tuned)

@@ -1,4 +1,5 @@
-"""The linear response to ground motion: base excitation and a stationary random earthquake.
+"""The linear response to ground motion (base excitation, a stationary random earthquake)
+and the damping the absorber adds to the structure's modes.
 
 The carrier's support moves with a ground acceleration a_g(t); x is the carrier's
 displacement relative to the ground. The carrier row (the horizontal momentum of
@@ -44,6 +45,8 @@ __all__ = [
     "lyapunov_variances",
     "white_noise_variance",
     "base_h2_tuning",
+    "Mode",
+    "modal_damping",
     "RESPONSES",
 ]
 
@@ -281,3 +284,54 @@ def base_h2_tuning(params):
     starts = [(params.rbar, params.n_eta), _closed_form(params, "den_hartog")]
     rbar, n_eta = _optimise(params, white_noise_variance, starts)
     return float(rbar), float(n_eta)
+
+
+@dataclass(frozen=True)
+class Mode:
+    """A damped mode of the linearised structure with its absorber.
+
+    Attributes
+    ----------
+    frequency : float
+        Undamped natural frequency |lambda|, rad/s.
+    damped_frequency : float
+        Imaginary part of the eigenvalue lambda, rad/s.
+    damping_ratio : float
+        -Re(lambda) / |lambda|.
+    log_decrement : float
+        Logarithmic decrement of a free decay in this mode alone,
+        2 pi (-Re lambda) / Im(lambda).
+    """
+
+    frequency: float
+    damped_frequency: float
+    damping_ratio: float
+    log_decrement: float
+
+
+def modal_damping(params):
+    """The two modes of the linearised system, from the eigenvalues of its state matrix.
+
+    The damping an absorber adds shows in them: without the ball (nu = 0) the carrier's
+    mode has the damping ratio n_x / omega0; with a tuned ball both modes are damped
+    far more (the small-amplitude limit of a free decay of the nonlinear model).
+
+    Returns
+    -------
+    list of Mode
+        The oscillating modes in ascending frequency (a mode damped beyond critical has
+        no frequency and is left out).
+    """
+    mass, damping, stiffness, _ = linearisation(params)
+    inverse = np.linalg.inv(mass)
+    a = np.zeros((4, 4))
+    a[:2, 2:] = np.eye(2)
+    a[2:, :2] = -inverse @ stiffness
+    a[2:, 2:] = -inverse @ damping
+    eigenvalues = np.linalg.eigvals(a)
+    modes = []
+    for value in sorted(eigenvalues[eigenvalues.imag > 0], key=abs):
+        size = abs(value)
+        modes.append(Mode(float(size), float(value.imag), float(-value.real / size),
+                          float(2 * math.pi * -value.real / value.imag)))  # fmt: skip
+    return modes
