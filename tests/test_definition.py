@@ -19,9 +19,9 @@ from bva_lib import PAPER
 from bva_lib.solvers import continuation as continuation_module
 from bva_lib.solvers.floquet import expm_stack
 from bva_lib.solvers.newton import newton
-from bva_lib.studies.optimal import _state_space
 from bva_lib.studies.response import BallHarmonicBalance
 from bva_lib.system import model
+from bva_lib.system.model import state_space
 
 SYSTEMS = [PAPER, OTHER]
 
@@ -116,7 +116,7 @@ def test_linearisation_path(params):
     unit = bva_lib.system_from({"f0": 1.0}, base=params)
     at_peak_force = np.array(definition(unit, np.array([np.pi / 2]), rest, 1.0))[:, 0]
     np.testing.assert_allclose(inverse @ load, at_peak_force, rtol=1e-12, atol=1e-12)
-    a, b = _state_space(params)
+    a, b = state_space(params)
     np.testing.assert_allclose(a[2:], jacobian, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(b[2:, 0], at_peak_force, rtol=1e-12, atol=1e-12)
 

@@ -35,10 +35,11 @@ from scipy.integrate import quad
 from scipy.linalg import solve_continuous_lyapunov
 
 from ..system import validation
-from ..system.model import linearisation
+from ..system.model import linearisation, state_space
 
 __all__ = [
     "KanaiTajimi",
+    "ground_load",
     "base_transfer",
     "kanai_tajimi",
     "spectral_variances",
@@ -104,6 +105,15 @@ def kanai_tajimi(spectrum, omega):
     return spectrum.s0 * (wg**4 + filtered) / ((wg**2 - omega**2) ** 2 + filtered)
 
 
+def ground_load(params):
+    """Where the ground acceleration enters the linearised equations, ``-M (1, 0)``.
+
+    M q'' + C q' + K q = ground_load a_g with the matrices of
+    :func:`bva_lib.system.model.linearisation`: ``(-(1 + nu), 1)``.
+    """
+    return -linearisation(params)[0][:, 0]
+
+
 def base_transfer(params, omega):
     """Linear steady-state responses per unit harmonic ground acceleration.
 
@@ -124,7 +134,7 @@ def base_transfer(params, omega):
     """
     omega = validation.frequencies("omega", omega, allow_zero=True)
     mass, damping, stiffness, _ = linearisation(params)
-    load = -mass[:, 0]
+    load = ground_load(params)
     w = omega.reshape(-1, 1, 1)
     dynamic = -(w**2) * mass + 1j * w * damping + stiffness
     q = np.linalg.solve(dynamic, np.broadcast_to(load, (len(w), 2))[..., None])[..., 0]
@@ -145,16 +155,13 @@ def _state_space(params, spectrum):
     rows : dict of ndarray, shape (6,)
         ``c`` with response = c @ y for each of :data:`RESPONSES`.
     """
-    mass, damping, stiffness, _ = linearisation(params)
-    inverse, load = np.linalg.inv(mass), -mass[:, 0]
+    structure, load = state_space(params, ground_load(params))
     wg, zg = spectrum.omega_g, spectrum.zeta_g
     ground = np.zeros(6)  # a_g = ground @ y
     ground[4], ground[5] = -(wg**2), -2 * zg * wg
     a = np.zeros((6, 6))
-    a[:2, 2:4] = np.eye(2)
-    a[2:4, :2] = -inverse @ stiffness
-    a[2:4, 2:4] = -inverse @ damping
-    a[2:4] += np.outer(inverse @ load, ground)
+    a[:4, :4] = structure
+    a[:4] += np.outer(load[:, 0], ground)
     a[4, 5] = 1.0
     a[5] = ground
     b = np.zeros((6, 1))
@@ -250,14 +257,7 @@ def white_noise_variance(params, s0=1.0):
         of the structure (four states, noise intensity pi s0).
     """
     s0 = validation.real("s0", s0, low=0.0, low_open=True, unit="(m/s^2)^2/(rad/s)")
-    mass, damping, stiffness, _ = linearisation(params)
-    inverse = np.linalg.inv(mass)
-    a = np.zeros((4, 4))
-    a[:2, 2:] = np.eye(2)
-    a[2:, :2] = -inverse @ stiffness
-    a[2:, 2:] = -inverse @ damping
-    b = np.zeros((4, 1))
-    b[2:, 0] = inverse @ -mass[:, 0]
+    a, b = state_space(params, ground_load(params))
     if np.max(np.linalg.eigvals(a).real) >= 0:
         raise ValueError(
             "white_noise_variance: the structure has an undamped mode (need n_x > 0, "
@@ -322,13 +322,7 @@ def modal_damping(params):
         The oscillating modes in ascending frequency (a mode damped beyond critical has
         no frequency and is left out).
     """
-    mass, damping, stiffness, _ = linearisation(params)
-    inverse = np.linalg.inv(mass)
-    a = np.zeros((4, 4))
-    a[:2, 2:] = np.eye(2)
-    a[2:, :2] = -inverse @ stiffness
-    a[2:, 2:] = -inverse @ damping
-    eigenvalues = np.linalg.eigvals(a)
+    eigenvalues = np.linalg.eigvals(state_space(params)[0])
     modes = []
     for value in sorted(eigenvalues[eigenvalues.imag > 0], key=abs):
         size = abs(value)

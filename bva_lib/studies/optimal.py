@@ -27,7 +27,7 @@ from scipy.linalg import solve_continuous_lyapunov
 from scipy.optimize import minimize
 
 from ..system import validation
-from ..system.model import linearisation
+from ..system.model import state_space
 from .linear import linear_peaks
 from .tuning import equal_height_n_eta, equal_height_rbar
 
@@ -161,29 +161,13 @@ def peak_amplitude(params):
     return max(peak.amplitude for peak in linear_peaks(params))
 
 
-def _state_space(params):
-    """First-order form dy/dt = A y + B w of the linearised system, y = (x, eta, x', eta').
-
-    From the matrices of :func:`bva_lib.system.model.linearisation`.
-    """
-    mass, damping, stiffness, load = linearisation(params)
-    inverse = np.linalg.inv(mass)
-    a = np.zeros((4, 4))
-    a[:2, 2:] = np.eye(2)
-    a[2:, :2] = -inverse @ stiffness
-    a[2:, 2:] = -inverse @ damping
-    b = np.zeros((4, 1))
-    b[2:, 0] = inverse @ load
-    return a, b
-
-
 def mean_square_response(params):
     """Stationary mean square of x under a white-noise force per carrier mass, unit intensity.
 
     Solves A P + P A^T + B B^T = 0 and returns P[0, 0], which equals
     (1 / 2 pi) times the integral of ``|X(omega) / f0|^2`` over all real frequencies.
     """
-    a, b = _state_space(params)
+    a, b = state_space(params)
     if np.max(np.linalg.eigvals(a).real) >= 0:
         raise ValueError("mean_square_response needs a damped (asymptotically stable) system")
     covariance = solve_continuous_lyapunov(a, -b @ b.T)

@@ -450,7 +450,7 @@ def sliding_energy(params, y):
     p = params
     kinetic = (1 + p.nu) / 2 * xd**2 - p.nu * p.rbar * np.cos(eta) * xd * etad
     kinetic = kinetic + p.nu * p.rbar**2 * etad**2 / 2 + 0.2 * p.nu * u**2
-    return kinetic + p.omega0**2 * x**2 / 2 + p.nu * p.g * p.rbar * (1 - np.cos(eta))
+    return kinetic + p.omega0**2 * x**2 / 2 + p.nu * p.g * p.rbar * 2 * np.sin(eta / 2) ** 2
 
 
 def sliding_power(simulation):

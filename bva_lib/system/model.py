@@ -45,6 +45,7 @@ __all__ = [
     "rhs",
     "scalar_rhs",
     "linearisation",
+    "state_space",
     "contact_forces",
     "energy",
     "power",
@@ -278,6 +279,34 @@ def linearisation(params):
     return mass, damping, stiffness, LOAD.copy()
 
 
+def state_space(params, load=None):
+    """First-order form dy/dt = A y + B w of the linearised system, y = (x, eta, x', eta').
+
+    From the matrices of :func:`linearisation`, M q'' + C q' + K q = load w.
+
+    Parameters
+    ----------
+    params : Params
+    load : array_like, shape (2,), optional
+        Where the input w enters (default :data:`LOAD`, a force per carrier mass on the
+        carrier row).
+
+    Returns
+    -------
+    a : ndarray, shape (4, 4)
+    b : ndarray, shape (4, 1)
+    """
+    mass, damping, stiffness, default = linearisation(params)
+    inverse = np.linalg.inv(mass)
+    a = np.zeros((4, 4))
+    a[:2, 2:] = np.eye(2)
+    a[2:, :2] = -inverse @ stiffness
+    a[2:, 2:] = -inverse @ damping
+    b = np.zeros((4, 1))
+    b[2:, 0] = inverse @ (default if load is None else np.asarray(load, dtype=float))
+    return a, b
+
+
 def contact_forces(params, q, qd, qdd):
     """Normal and tangential contact forces on a rolling ball, per ball weight m g.
 
@@ -333,7 +362,8 @@ def energy(params, y):
         - p.nu * p.rbar * np.cos(eta) * xd * etad
         + 0.7 * p.nu * p.rbar**2 * etad**2
     )
-    potential = p.omega0**2 * x**2 / 2 + p.nu * p.g * p.rbar * (1 - np.cos(eta))
+    # 1 - cos eta as 2 sin^2(eta / 2): no cancellation at small angles (a free decay's end)
+    potential = p.omega0**2 * x**2 / 2 + p.nu * p.g * p.rbar * 2 * np.sin(eta / 2) ** 2
     return kinetic + potential
 
 
