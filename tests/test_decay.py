@@ -26,7 +26,7 @@ def _linear_decay(params, x0, t_end):
 
     t = np.linspace(0.0, t_end, 40001)
     x = state(t)[0]
-    inner = np.flatnonzero((x[1:-1] > x[:-2]) & (x[1:-1] >= x[2:]) & (x[1:-1] > 0)) + 1
+    inner = np.flatnonzero((x[1:-1] > x[:-2]) & (x[1:-1] >= x[2:])) + 1
     times = [0.0] + [minimize_scalar(lambda s: -state(s)[0, 0], bounds=(t[i - 1], t[i + 1]),
                                      method="bounded", options={"xatol": 1e-12}).x
                      for i in inner]  # fmt: skip
@@ -60,16 +60,22 @@ def test_a_carrier_alone_decays_with_its_own_decrement():
     np.testing.assert_allclose(decay.log_decrements, carrier.log_decrement, rtol=1e-7)
     np.testing.assert_allclose(decay.damping_ratios, carrier.damping_ratio, rtol=1e-7)
     assert decay.mean_log_decrement == pytest.approx(carrier.log_decrement, rel=1e-7)
+    assert decay.decay_rate == pytest.approx(bare.n_x, rel=1e-7)  # sigma = zeta omega0
+    np.testing.assert_allclose(decay.cycle_amplitudes,
+                               np.sqrt(decay.amplitudes[:-1] * decay.amplitudes[1:]))  # fmt: skip
 
 
-def test_the_ball_damps_the_carrier_and_less_so_at_large_swings():
+def test_the_ball_damps_the_carrier_and_its_damping_changes_with_the_swing():
     bare = min(loads.modal_damping(dataclasses.replace(PAPER, nu=0.0)),
                key=lambda m: abs(m.frequency - PAPER.omega0))  # fmt: skip
     small, large = free_decay(PAPER, 0.01, cycles=20), free_decay(PAPER, 2.0, cycles=20)
     assert small.valid and large.valid and large.eta_max > 0.7
     assert small.mean_log_decrement > 2.5 * bare.log_decrement
-    # the swing detunes the ball (its frequency falls): the decay's damping changes
-    assert abs(large.mean_log_decrement / small.mean_log_decrement - 1) > 0.02
+    assert small.decay_rate > 2.5 * PAPER.n_x
+    # the swing detunes the ball (its frequency falls): the decay's rate changes
+    assert abs(large.decay_rate / small.decay_rate - 1) > 0.02
+    # the energy falls through every cycle, and the cycles' amplitudes with it
+    assert np.all(np.diff(small.cycle_amplitudes) < 0)
 
 
 def test_a_decay_that_leaves_the_domain_says_so():

@@ -115,11 +115,13 @@ def test_bad_frequencies_and_undamped_structures_are_refused():
         loads.base_transfer(PAPER, [-1.0])
     with pytest.raises(ValueError, match="s0"):
         loads.white_noise_variance(PAPER, 0.0)
-    undamped = dataclasses.replace(PAPER, n_x=0.0, n_eta=0.0)
-    for call in (lambda: loads.lyapunov_variances(undamped, FIRM),
-                 lambda: loads.white_noise_variance(undamped)):  # fmt: skip
-        with pytest.raises(ValueError, match="undamped mode"):
-            call()
+    for undamped in (dataclasses.replace(PAPER, n_x=0.0, n_eta=0.0),
+                     dataclasses.replace(PAPER, nu=0.0, n_eta=0.0),  # the ball's mode
+                     dataclasses.replace(PAPER, nu=0.0, n_x=0.0)):  # fmt: skip
+        for call in (lambda p=undamped: loads.lyapunov_variances(p, FIRM),
+                     lambda p=undamped: loads.white_noise_variance(p)):  # fmt: skip
+            with pytest.raises(ValueError, match="undamped mode"):
+                call()
 
 
 @pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])

@@ -10,7 +10,11 @@ only falls: over the cycle k from one carrier maximum to the next,
     delta_k = ln(E_k / E_{k+1}) / 2,      zeta_k = delta_k / sqrt(4 pi^2 + delta_k^2),
 
 the logarithmic decrement and the equivalent damping ratio of that cycle, attributed to
-the geometric mean of its two carrier amplitudes. For a carrier alone (nu = 0) the
+the carrier amplitude that holds the cycle's mean energy, sqrt(2 sqrt(E_k E_{k+1})) /
+omega0 (the carrier's own peaks being no measure of the motion's size where they beat).
+Over the whole decay, ``decay_rate`` is ln(E_0 / E_N) / (2 (t_N - t_0)), the mean rate
+sigma of exp(-sigma t), which does not depend on how the cycles are counted. For a
+carrier alone (nu = 0) the
 energy at a maximum is omega0^2 x^2 / 2, and delta_k is the carrier's own decrement
 exactly; at small amplitude the ball's decay is that of the linearised system, whose
 modes :func:`bva_lib.studies.loads.modal_damping` gives.
@@ -25,7 +29,7 @@ from scipy.optimize import minimize_scalar
 
 from ..system import validation
 from ..system.model import energy
-from .steady import COMPLETED, simulate
+from .steady import COMPLETED, SOLVER_FAILED, simulate
 
 __all__ = ["FreeDecay", "free_decay"]
 
@@ -37,7 +41,8 @@ class FreeDecay:
     Attributes
     ----------
     t_peaks : ndarray
-        Times of the carrier's successive maxima, s (the release at 0 first).
+        Times of the carrier's successive local maxima, s, of either sign (near a node of
+        the beating a maximum can be negative); the release at 0 first.
     amplitudes : ndarray
         The carrier's displacement at them, m.
     energies : ndarray
@@ -47,9 +52,11 @@ class FreeDecay:
     damping_ratios : ndarray
         Per cycle, the equivalent damping ratio delta / sqrt(4 pi^2 + delta^2).
     cycle_amplitudes : ndarray
-        Per cycle, the geometric mean of its two carrier maxima, m.
+        Per cycle, the carrier amplitude of the same mean energy,
+        sqrt(2 sqrt(E_k E_{k+1})) / omega0, m.
     eta_max : float
-        The ball's largest ``|eta|`` over the decay, rad.
+        The ball's largest ``|eta|`` over the decay's samples (64 per period of omega0),
+        rad.
     status : str
         ``"completed"``, or how the simulation left the model's domain
         (``"equator"``, ``"detached"``) or failed (``"solver_failed"``); the cycles
@@ -82,6 +89,15 @@ class FreeDecay:
             return math.nan
         return float(np.log(self.energies[0] / self.energies[-1]) / (2 * cycles))
 
+    @property
+    def decay_rate(self):
+        """The mean rate sigma of the decay exp(-sigma t) of the amplitude over the cycles,
+        ln(E_0 / E_N) / (2 (t_N - t_0)), 1/s (NaN without a cycle)."""
+        if len(self.energies) < 2:
+            return math.nan
+        span = self.t_peaks[-1] - self.t_peaks[0]
+        return float(np.log(self.energies[0] / self.energies[-1]) / (2 * span))
+
 
 def free_decay(params, x0, *, cycles=30, rtol=1e-11):
     """Release the carrier from ``x0`` (ball at rest at the bottom, no force) and read the
@@ -110,7 +126,7 @@ def free_decay(params, x0, *, cycles=30, rtol=1e-11):
     run = simulate(free, omega, cycles * 2 * math.pi / omega, (x0, 0.0, 0.0, 0.0), rtol=rtol,
                    atol=1e-10 * x0, samples_per_period=64)  # fmt: skip
     x, t = run.x, run.t
-    inner = np.flatnonzero((x[1:-1] > x[:-2]) & (x[1:-1] >= x[2:]) & (x[1:-1] > 0)) + 1
+    inner = np.flatnonzero((x[1:-1] > x[:-2]) & (x[1:-1] >= x[2:])) + 1  # local maxima
     times = [0.0]
     for i in inner:
         found = minimize_scalar(lambda s: -run.solution(s)[0], bounds=(t[i - 1], t[i + 1]),
@@ -122,11 +138,13 @@ def free_decay(params, x0, *, cycles=30, rtol=1e-11):
     with np.errstate(divide="ignore", invalid="ignore"):
         decrements = np.log(energies[:-1] / energies[1:]) / 2
     ratios = decrements / np.sqrt(4 * math.pi**2 + decrements**2)
-    means = np.sqrt(amplitudes[:-1] * np.abs(amplitudes[1:]))
+    means = np.sqrt(2 * np.sqrt(energies[:-1] * energies[1:])) / params.omega0
     if run.status == COMPLETED:
         message = (f"{len(times) - 1} cycles from {x0:.4g} m down to {amplitudes[-1]:.3g} m; "
                    f"decrement {decrements[0]:.4g} in the first, {decrements[-1]:.4g} in the "
                    "last") if len(times) > 1 else "no cycle completed"  # fmt: skip
+    elif run.status == SOLVER_FAILED:
+        message = f"the integration of the decay from {x0:.4g} m failed: {run.message}"
     else:
         message = f"the decay from {x0:.4g} m left the model's domain: {run.message}"
     return FreeDecay(

@@ -80,9 +80,17 @@ class KanaiTajimi:
     zeta_g: float
 
     def __post_init__(self):
-        validation.real("s0", self.s0, low=0.0, low_open=True, unit="(m/s^2)^2/(rad/s)")
-        validation.real("omega_g", self.omega_g, low=0.0, low_open=True, unit="rad/s")
-        validation.real("zeta_g", self.zeta_g, low=0.0, high=1.0, low_open=True)
+        checked = {
+            "s0": validation.real(
+                "s0", self.s0, low=0.0, low_open=True, unit="(m/s^2)^2/(rad/s)"
+            ),  # fmt: skip
+            "omega_g": validation.real(
+                "omega_g", self.omega_g, low=0.0, low_open=True, unit="rad/s"
+            ),  # fmt: skip
+            "zeta_g": validation.real("zeta_g", self.zeta_g, low=0.0, high=1.0, low_open=True),
+        }
+        for name, value in checked.items():  # stored as floats
+            object.__setattr__(self, name, value)
 
 
 def kanai_tajimi(spectrum, omega):
@@ -171,6 +179,17 @@ def _state_space(params, spectrum):
     return a, b, rows
 
 
+def _check_damped(who, a):
+    """Refuse a state matrix with a mode that does not decay (to rounding: an eigenvalue
+    with real part above -1e-9 of its modulus)."""
+    values = np.linalg.eigvals(a)
+    if np.any(values.real >= -1e-9 * np.maximum(np.abs(values), 1e-300)):
+        raise ValueError(
+            f"{who}: the structure has an undamped mode (need n_x > 0 and n_eta > 0, or "
+            "one of them with the ball coupled, nu > 0): no stationary variance"
+        )
+
+
 def lyapunov_variances(params, spectrum):
     """Stationary variances of the linear responses to a Kanai-Tajimi earthquake, exactly.
 
@@ -196,11 +215,7 @@ def lyapunov_variances(params, spectrum):
         If the structure has an undamped mode.
     """
     a, b, rows = _state_space(params, spectrum)
-    if np.max(np.linalg.eigvals(a).real) >= 0:
-        raise ValueError(
-            "lyapunov_variances: the structure has an undamped mode (need n_x > 0, "
-            "or nu > 0 and n_eta > 0): no stationary variance"
-        )
+    _check_damped("lyapunov_variances", a)
     covariance = solve_continuous_lyapunov(a, -math.pi * spectrum.s0 * (b @ b.T))
     return {name: float(row @ covariance @ row) for name, row in rows.items()}
 
@@ -258,11 +273,7 @@ def white_noise_variance(params, s0=1.0):
     """
     s0 = validation.real("s0", s0, low=0.0, low_open=True, unit="(m/s^2)^2/(rad/s)")
     a, b = state_space(params, ground_load(params))
-    if np.max(np.linalg.eigvals(a).real) >= 0:
-        raise ValueError(
-            "white_noise_variance: the structure has an undamped mode (need n_x > 0, "
-            "or nu > 0 and n_eta > 0): no stationary variance"
-        )
+    _check_damped("white_noise_variance", a)
     return float(solve_continuous_lyapunov(a, -math.pi * s0 * (b @ b.T))[0, 0])
 
 
