@@ -82,8 +82,8 @@ class FreeDecay:
 
     @property
     def mean_log_decrement(self):
-        """The decrement averaged over all cycles, ln(E_0 / E_N) / (2 N): what a free
-        decay over N cycles measures, through the beating of carrier and ball."""
+        """The decrement averaged over the N cycles, ``ln(E_0 / E_N) / (2 N)``, as a free
+        decay measured over N cycles gives it through the beating of carrier and ball."""
         cycles = len(self.energies) - 1
         if cycles < 1:
             return math.nan
@@ -91,8 +91,8 @@ class FreeDecay:
 
     @property
     def decay_rate(self):
-        """The mean rate sigma of the decay exp(-sigma t) of the amplitude over the cycles,
-        ln(E_0 / E_N) / (2 (t_N - t_0)), 1/s (NaN without a cycle)."""
+        """The mean rate sigma of the decay ``exp(-sigma t)`` of the amplitude over the
+        cycles, ``ln(E_0 / E_N) / (2 (t_N - t_0))``, 1/s (NaN without a cycle)."""
         if len(self.energies) < 2:
             return math.nan
         span = self.t_peaks[-1] - self.t_peaks[0]

@@ -52,8 +52,9 @@ __all__ = [
 ]
 
 RESPONSES = ("x", "eta", "absolute_acceleration")
-"""The responses whose variances the routes give: the carrier's displacement relative to
-the ground (m), the ball's angle (rad), the carrier's absolute acceleration (m/s^2)."""
+"""The responses whose variances both routes give, in order the carrier's displacement
+relative to the ground (m), the ball's angle (rad) and the carrier's absolute
+acceleration (m/s^2)."""
 
 
 @dataclass(frozen=True)
@@ -223,8 +224,8 @@ def lyapunov_variances(params, spectrum):
 def spectral_variances(params, spectrum, *, rtol=1e-10):
     """The same variances as :func:`lyapunov_variances`, by integration over frequency.
 
-    Integrates |H(omega)|^2 S(omega) from 0 to infinity (adaptive quadrature,
-    :func:`scipy.integrate.quad`, split at the structure's and the soil's resonances).
+    Integrates ``abs(H(omega))**2 S(omega)`` from 0 to infinity (adaptive quadrature,
+    ``scipy.integrate.quad``, split at the structure's and the soil's resonances).
 
     Parameters
     ----------
@@ -268,7 +269,7 @@ def white_noise_variance(params, s0=1.0):
     Returns
     -------
     float
-        The integral of |H_x(omega)|^2 s0 from 0 to infinity, from the Lyapunov equation
+        The integral of ``abs(H_x(omega))**2 s0`` from 0 to infinity, from the Lyapunov equation
         of the structure (four states, noise intensity pi s0).
     """
     s0 = validation.real("s0", s0, low=0.0, low_open=True, unit="(m/s^2)^2/(rad/s)")
@@ -304,11 +305,11 @@ class Mode:
     Attributes
     ----------
     frequency : float
-        Undamped natural frequency |lambda|, rad/s.
+        Undamped natural frequency ``abs(lambda)``, rad/s.
     damped_frequency : float
         Imaginary part of the eigenvalue lambda, rad/s.
     damping_ratio : float
-        -Re(lambda) / |lambda|.
+        ``-Re(lambda) / abs(lambda)``.
     log_decrement : float
         Logarithmic decrement of a free decay in this mode alone,
         2 pi (-Re lambda) / Im(lambda).
