@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 from reference import OTHER
 
-from bva_lib import PAPER
+from bva_lib import PAPER, bare_carrier, linear_response
 from bva_lib.studies import loads
 from bva_lib.studies.optimal import equivalent_tmd
+from bva_lib.system.model import state_space
 
 FIRM = loads.KanaiTajimi(s0=0.01, omega_g=15.6, zeta_g=0.6)  # firm soil
 SOFT = loads.KanaiTajimi(s0=0.02, omega_g=1.5, zeta_g=0.2)  # soft soil near the tower's mode
@@ -156,3 +157,66 @@ def test_the_ball_adds_damping_to_the_carriers_mode():
     assert carrier.damping_ratio == pytest.approx(PAPER.n_x / PAPER.omega0, rel=1e-12)
     tuned = loads.modal_damping(PAPER)
     assert all(m.damping_ratio > 2.5 * carrier.damping_ratio for m in tuned)
+
+
+WIND = loads.DavenportWind(mean_speed=25.0, drag_area=30.0, carrier_mass=2e5)
+
+
+def test_davenports_gust_spectrum_has_the_variance_6_kappa_u_squared():
+    from scipy.integrate import quad
+
+    for wind in (WIND, loads.DavenportWind(12.0, 10.0, 5e4, surface_drag=0.015)):
+        total = quad(lambda w, wind=wind: loads.davenport_spectrum(wind, [w])[0], 0, np.inf,
+                     limit=400, epsrel=1e-11)[0]  # fmt: skip
+        assert total == pytest.approx(6 * wind.surface_drag * wind.mean_speed**2, rel=1e-8)
+        assert wind.gust_variance == pytest.approx(total, rel=1e-8)
+    assert WIND.mean_force == pytest.approx(1.25 * 30.0 * 25.0**2 / 2 / 2e5)
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
+def test_force_transfer_is_the_linear_afcs(params):
+    omega = np.linspace(0.0, 3 * params.omega0, 61)
+    x, eta = linear_response(dataclasses.replace(params, f0=1.0), omega)
+    got = loads.force_transfer(params, omega)
+    np.testing.assert_allclose(got["x"], x, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(got["eta"], eta, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
+def test_the_spectral_integral_of_a_white_force_is_the_lyapunov_variance(params):
+    # the integration behind wind_variances, for a flat spectrum, against the covariance
+    # of the state-space form (white noise of one-sided intensity s0: intensity pi s0)
+    from scipy.linalg import solve_continuous_lyapunov
+
+    s0 = 0.01
+    got = loads._integrated_variances(params, loads.force_transfer, lambda w: s0, [], 1e-10,
+                                      names=("x", "eta"))  # fmt: skip
+    a, b = state_space(params)
+    covariance = solve_continuous_lyapunov(a, -math.pi * s0 * (b @ b.T))
+    assert got["x"] == pytest.approx(covariance[0, 0], rel=1e-8)
+    assert got["eta"] == pytest.approx(covariance[1, 1], rel=1e-8)
+
+
+def test_the_tuned_ball_calms_the_buffeted_carrier():
+    with_ball = loads.wind_variances(PAPER, WIND)
+    bare = loads.wind_variances(bare_carrier(PAPER), WIND)
+    assert all(v > 0 for v in with_ball.values())
+    assert with_ball["x"] < 0.5 * bare["x"]
+    assert with_ball["absolute_acceleration"] < 0.6 * bare["absolute_acceleration"]
+
+
+@pytest.mark.parametrize(
+    ("arguments", "name"),
+    [
+        ({"mean_speed": -5.0}, "mean_speed"),
+        ({"drag_area": 0.0}, "drag_area"),
+        ({"carrier_mass": math.inf}, "carrier_mass"),
+        ({"surface_drag": 0.2}, "surface_drag"),
+        ({"admittance": 0.0}, "admittance"),
+        ({"air_density": -1.0}, "air_density"),
+    ],
+)
+def test_bad_winds_are_refused(arguments, name):
+    given = {"mean_speed": 25.0, "drag_area": 30.0, "carrier_mass": 2e5} | arguments
+    with pytest.raises(ValueError, match=name):
+        loads.DavenportWind(**given)

@@ -1,5 +1,6 @@
-"""The linear response to ground motion (base excitation, a stationary random earthquake)
-and the damping the absorber adds to the structure's modes.
+"""The linear response to the loads a tower sees (ground motion: base excitation and a
+stationary random earthquake; wind: along-wind buffeting) and the damping the absorber
+adds to the structure's modes.
 
 The carrier's support moves with a ground acceleration a_g(t); x is the carrier's
 displacement relative to the ground. The carrier row (the horizontal momentum of
@@ -41,6 +42,11 @@ __all__ = [
     "KanaiTajimi",
     "ground_load",
     "base_transfer",
+    "force_transfer",
+    "DavenportWind",
+    "davenport_spectrum",
+    "wind_force_spectrum",
+    "wind_variances",
     "kanai_tajimi",
     "spectral_variances",
     "lyapunov_variances",
@@ -123,6 +129,16 @@ def ground_load(params):
     return -linearisation(params)[0][:, 0]
 
 
+def _transfer(params, omega, load):
+    """Complex amplitudes of x and eta per unit input entering the linearised equations
+    as ``load`` (shape (2,)), at the frequencies ``omega`` (checked), each its shape."""
+    mass, damping, stiffness, _ = linearisation(params)
+    w = omega.reshape(-1, 1, 1)
+    dynamic = -(w**2) * mass + 1j * w * damping + stiffness
+    q = np.linalg.solve(dynamic, np.broadcast_to(load, (len(w), 2))[..., None])[..., 0]
+    return q[:, 0].reshape(omega.shape), q[:, 1].reshape(omega.shape)
+
+
 def base_transfer(params, omega):
     """Linear steady-state responses per unit harmonic ground acceleration.
 
@@ -142,13 +158,22 @@ def base_transfer(params, omega):
         acceleration: x'' + a_g), each the shape of ``omega``.
     """
     omega = validation.frequencies("omega", omega, allow_zero=True)
-    mass, damping, stiffness, _ = linearisation(params)
-    load = ground_load(params)
-    w = omega.reshape(-1, 1, 1)
-    dynamic = -(w**2) * mass + 1j * w * damping + stiffness
-    q = np.linalg.solve(dynamic, np.broadcast_to(load, (len(w), 2))[..., None])[..., 0]
-    x, eta = q[:, 0].reshape(omega.shape), q[:, 1].reshape(omega.shape)
+    x, eta = _transfer(params, omega, ground_load(params))
     return {"x": x, "eta": eta, "absolute_acceleration": 1.0 - omega**2 * x}
+
+
+def force_transfer(params, omega):
+    """Linear steady-state responses per unit harmonic force per carrier mass (m/s^2).
+
+    Returns
+    -------
+    dict of ndarray of complex
+        ``"x"`` (m per m/s^2), ``"eta"`` (rad per m/s^2) and ``"absolute_acceleration"``
+        (the carrier's, -omega^2 x: the ground does not move), each the shape of ``omega``.
+    """
+    omega = validation.frequencies("omega", omega, allow_zero=True)
+    x, eta = _transfer(params, omega, linearisation(params)[3])
+    return {"x": x, "eta": eta, "absolute_acceleration": -(omega**2) * x}
 
 
 def _state_space(params, spectrum):
@@ -221,6 +246,27 @@ def lyapunov_variances(params, spectrum):
     return {name: float(row @ covariance @ row) for name, row in rows.items()}
 
 
+def _integrated_variances(params, transfer, density, breaks, rtol, names=RESPONSES):
+    """The integral of abs(H)^2 S from 0 to infinity for the responses ``names`` of
+    ``transfer`` (:func:`base_transfer` or :func:`force_transfer`), ``density(omega)`` the
+    input's one-sided spectrum, by adaptive quadrature split at ``breaks`` and the modes."""
+    mass, _, stiffness, _ = linearisation(params)
+    modes = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(mass, stiffness))))
+    points = sorted({0.0, *[float(w) for w in modes if w > 0], *[float(b) for b in breaks]})
+    out = {}
+    for name in names:
+
+        def integrand(w, name=name):
+            return float(abs(transfer(params, [w])[name][0]) ** 2 * density(w))
+
+        total = 0.0
+        for low, high in zip(points[:-1], points[1:], strict=True):
+            total += quad(integrand, low, high, epsrel=rtol, epsabs=0.0, limit=400)[0]
+        total += quad(integrand, points[-1], np.inf, epsrel=rtol, epsabs=0.0, limit=400)[0]
+        out[name] = total
+    return out
+
+
 def spectral_variances(params, spectrum, *, rtol=1e-10):
     """The same variances as :func:`lyapunov_variances`, by integration over frequency.
 
@@ -239,22 +285,9 @@ def spectral_variances(params, spectrum, *, rtol=1e-10):
     dict of float
     """
     rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
-    mass, damping, stiffness, _ = linearisation(params)
-    modes = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(mass, stiffness))))
-    breaks = sorted({0.0, *[float(w) for w in modes if w > 0], spectrum.omega_g})
-    out = {}
-    for name in RESPONSES:
-
-        def integrand(w, name=name):
-            return float(abs(base_transfer(params, [w])[name][0]) ** 2
-                         * kanai_tajimi(spectrum, [w])[0])  # fmt: skip
-
-        total = 0.0
-        for low, high in zip(breaks[:-1], breaks[1:], strict=True):
-            total += quad(integrand, low, high, epsrel=rtol, epsabs=0.0, limit=400)[0]
-        total += quad(integrand, breaks[-1], np.inf, epsrel=rtol, epsabs=0.0, limit=400)[0]
-        out[name] = total
-    return out
+    return _integrated_variances(params, base_transfer,
+                                 lambda w: float(kanai_tajimi(spectrum, [w])[0]),
+                                 [spectrum.omega_g], rtol)  # fmt: skip
 
 
 def white_noise_variance(params, s0=1.0):
@@ -341,3 +374,124 @@ def modal_damping(params):
         modes.append(Mode(float(size), float(value.imag), float(-value.real / size),
                           float(2 * math.pi * -value.real / value.imag)))  # fmt: skip
     return modes
+
+
+@dataclass(frozen=True)
+class DavenportWind:
+    """Along-wind buffeting of the carrier by Davenport's gust spectrum, quasi-steady.
+
+    The drag ``rho C_D A (U + u)^2 / 2`` on the structure, linearised in the gust u, gives a
+    mean force ``rho C_D A U^2 / 2`` and a fluctuating one ``rho C_D A U u`` (per carrier
+    mass: divided by M), reduced by an aerodynamic admittance ``chi^2`` taken constant.
+    Davenport's spectrum of the gust at 10 m, one-sided in the frequency f (Hz)::
+
+        f S_u(f) = 4 kappa U^2 x^2 / (1 + x^2)^(4/3),    x = 1200 f / U,
+
+    whose variance is 6 kappa U^2.
+
+    Attributes
+    ----------
+    mean_speed : float
+        U, the mean wind speed at 10 m, m/s (> 0).
+    drag_area : float
+        C_D A, the drag coefficient times the loaded area of the mode, m^2 (> 0).
+    carrier_mass : float
+        M, the carrier's (modal) mass, kg (> 0).
+    air_density : float
+        rho, kg/m^3 (default 1.25).
+    surface_drag : float
+        kappa, Davenport's surface drag coefficient (default 0.005, open country; about
+        0.015 for a town), in (0, 0.05].
+    admittance : float
+        chi^2, in (0, 1] (default 1: no reduction for the size of the structure against the
+        gusts, the conservative choice).
+    """
+
+    mean_speed: float
+    drag_area: float
+    carrier_mass: float
+    air_density: float = 1.25
+    surface_drag: float = 0.005
+    admittance: float = 1.0
+
+    def __post_init__(self):
+        checked = {
+            "mean_speed": validation.real(
+                "mean_speed", self.mean_speed, low=0.0, low_open=True, unit="m/s"
+            ),  # fmt: skip
+            "drag_area": validation.real(
+                "drag_area", self.drag_area, low=0.0, low_open=True, unit="m^2"
+            ),  # fmt: skip
+            "carrier_mass": validation.real(
+                "carrier_mass", self.carrier_mass, low=0.0, low_open=True, unit="kg"
+            ),  # fmt: skip
+            "air_density": validation.real(
+                "air_density", self.air_density, low=0.0, low_open=True, unit="kg/m^3"
+            ),  # fmt: skip
+            "surface_drag": validation.real(
+                "surface_drag", self.surface_drag, low=0.0, high=0.05, low_open=True
+            ),  # fmt: skip
+            "admittance": validation.real(
+                "admittance", self.admittance, low=0.0, high=1.0, low_open=True
+            ),  # fmt: skip
+        }
+        for name, value in checked.items():  # stored as floats
+            object.__setattr__(self, name, value)
+
+    @property
+    def mean_force(self):
+        """The mean drag per carrier mass, rho C_D A U^2 / (2 M), m/s^2."""
+        return self.air_density * self.drag_area * self.mean_speed**2 / (2 * self.carrier_mass)
+
+    @property
+    def gust_variance(self):
+        """The variance of the gust, 6 kappa U^2, (m/s)^2."""
+        return 6 * self.surface_drag * self.mean_speed**2
+
+
+def davenport_spectrum(wind, omega):
+    """Davenport's one-sided gust spectrum in the circular frequency, (m/s)^2 / (rad/s).
+
+    ``S_u(omega) = S_u(f) / (2 pi)`` with f = omega / (2 pi) (see :class:`DavenportWind`).
+    """
+    omega = validation.frequencies("omega", omega, allow_zero=True)
+    u, kappa = wind.mean_speed, wind.surface_drag
+    x = 1200 * omega / (2 * math.pi) / u
+    # f S_u(f) / f, written without dividing by f: 4 kappa U^2 x (1200 / U) / (1 + x^2)^(4/3)
+    per_hertz = 4 * kappa * u**2 * x * (1200 / u) / (1 + x**2) ** (4 / 3)
+    return per_hertz / (2 * math.pi)
+
+
+def wind_force_spectrum(wind, omega):
+    """One-sided spectrum of the fluctuating drag per carrier mass, (m/s^2)^2 / (rad/s):
+    ``(rho C_D A U / M)^2 chi^2 S_u(omega)``."""
+    scale = wind.air_density * wind.drag_area * wind.mean_speed / wind.carrier_mass
+    return scale**2 * wind.admittance * davenport_spectrum(wind, omega)
+
+
+def wind_variances(params, wind, *, rtol=1e-10):
+    """Variances of the linear buffeting response, by integration over frequency.
+
+    Integrates ``abs(H(omega))**2`` of :func:`force_transfer` against
+    :func:`wind_force_spectrum` from 0 to infinity. The mean drag adds a static
+    deflection ``mean_force / omega0^2`` to x (the ball, at rest in the mean, does not
+    tilt), which the variances leave out.
+
+    Parameters
+    ----------
+    params : Params
+        Per carrier mass, as everywhere in the library (its ``f0`` is not used).
+    wind : DavenportWind
+    rtol : float
+        Relative tolerance of each integral.
+
+    Returns
+    -------
+    dict of float
+        The variance of each of :data:`RESPONSES`: m^2, rad^2, (m/s^2)^2.
+    """
+    rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
+    gust_peak = 2 * math.pi * wind.mean_speed / 1200  # the spectrum's maximum, near x = 1
+    return _integrated_variances(params, force_transfer,
+                                 lambda w: float(wind_force_spectrum(wind, [w])[0]),
+                                 [gust_peak], rtol)  # fmt: skip
