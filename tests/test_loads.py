@@ -170,7 +170,26 @@ def test_davenports_gust_spectrum_has_the_variance_6_kappa_u_squared():
                      limit=400, epsrel=1e-11)[0]  # fmt: skip
         assert total == pytest.approx(6 * wind.surface_drag * wind.mean_speed**2, rel=1e-8)
         assert wind.gust_variance == pytest.approx(total, rel=1e-8)
-    assert WIND.mean_force == pytest.approx(1.25 * 30.0 * 25.0**2 / 2 / 2e5)
+    # the mean of the quasi-steady drag rho C_D A (U + u)^2 / 2 per carrier mass
+    assert WIND.mean_force == pytest.approx(1.25 * 30.0 * (25.0**2 + 6 * 0.005 * 25.0**2) / 4e5)
+
+
+def test_wind_variances_of_a_bare_carrier_by_a_second_integration():
+    # the carrier alone, its transfer and the force's spectrum written out here, integrated
+    # on a logarithmic grid (with the acceleration's omega^(-5/3) tail added in closed form)
+    bare = bare_carrier(PAPER)
+    w = np.geomspace(1e-6, 1e4, 400001)
+    h = 1 / (bare.omega0**2 - w**2 + 2j * bare.n_x * w)
+    u, kappa = WIND.mean_speed, WIND.surface_drag
+    x = 1200 * w / (2 * np.pi) / u
+    gust = 4 * kappa * u**2 * x * (1200 / u) / (1 + x**2) ** (4 / 3) / (2 * np.pi)
+    force = (1.25 * 30.0 * u / 2e5) ** 2 * gust
+    got = loads.wind_variances(bare, WIND)
+    assert got["x"] == pytest.approx(np.trapezoid(abs(h) ** 2 * force, w), rel=1e-5)
+    acceleration = abs(w**2 * h) ** 2 * force
+    tail = acceleration[-1] * w[-1] * 3 / 2  # the integral of c omega^(-5/3) beyond w[-1]
+    assert got["absolute_acceleration"] == pytest.approx(np.trapezoid(acceleration, w) + tail,
+                                                         rel=1e-4)  # fmt: skip
 
 
 @pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
@@ -212,7 +231,10 @@ def test_the_tuned_ball_calms_the_buffeted_carrier():
         ({"drag_area": 0.0}, "drag_area"),
         ({"carrier_mass": math.inf}, "carrier_mass"),
         ({"surface_drag": 0.2}, "surface_drag"),
+        ({"surface_drag": 0.0}, "surface_drag"),
         ({"admittance": 0.0}, "admittance"),
+        ({"admittance": 1.5}, "admittance"),
+        ({"mean_speed": "fast"}, "mean_speed"),
         ({"air_density": -1.0}, "air_density"),
     ],
 )

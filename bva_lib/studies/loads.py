@@ -381,8 +381,13 @@ class DavenportWind:
     """Along-wind buffeting of the carrier by Davenport's gust spectrum, quasi-steady.
 
     The drag ``rho C_D A (U + u)^2 / 2`` on the structure, linearised in the gust u, gives a
-    mean force ``rho C_D A U^2 / 2`` and a fluctuating one ``rho C_D A U u`` (per carrier
-    mass: divided by M), reduced by an aerodynamic admittance ``chi^2`` taken constant.
+    fluctuating force ``rho C_D A U u`` (per carrier mass: divided by M), reduced by an
+    aerodynamic admittance ``chi^2`` taken constant, and a mean force
+    ``rho C_D A (U^2 + sigma_u^2) / 2``. Limits of this model: U is the speed at 10 m, used
+    for the whole loaded area (at a tower's height the speed, and the force, are larger);
+    a constant admittance keeps the gusts of high frequency, which a real one reduces, so
+    the acceleration (whose spectrum falls only like omega^(-5/3)) comes out on the safe
+    side; and M must be the carrier mass that defines the system's ``nu``.
     Davenport's spectrum of the gust at 10 m, one-sided in the frequency f (Hz)::
 
         f S_u(f) = 4 kappa U^2 x^2 / (1 + x^2)^(4/3),    x = 1200 f / U,
@@ -440,8 +445,9 @@ class DavenportWind:
 
     @property
     def mean_force(self):
-        """The mean drag per carrier mass, rho C_D A U^2 / (2 M), m/s^2."""
-        return self.air_density * self.drag_area * self.mean_speed**2 / (2 * self.carrier_mass)
+        """The mean drag per carrier mass, rho C_D A (U^2 + sigma_u^2) / (2 M), m/s^2."""
+        speed_sq = self.mean_speed**2 + self.gust_variance
+        return self.air_density * self.drag_area * speed_sq / (2 * self.carrier_mass)
 
     @property
     def gust_variance(self):
@@ -491,7 +497,7 @@ def wind_variances(params, wind, *, rtol=1e-10):
         The variance of each of :data:`RESPONSES`: m^2, rad^2, (m/s^2)^2.
     """
     rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
-    gust_peak = 2 * math.pi * wind.mean_speed / 1200  # the spectrum's maximum, near x = 1
+    gust_peak = 2 * math.pi * wind.mean_speed * math.sqrt(0.6) / 1200  # S_u's maximum
     return _integrated_variances(params, force_transfer,
                                  lambda w: float(wind_force_spectrum(wind, [w])[0]),
                                  [gust_peak], rtol)  # fmt: skip
