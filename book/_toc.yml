@@ -24,6 +24,7 @@ parts:
       - file: executed/10_explorer
       - file: executed/11_sliding
       - file: executed/12_spatial_motion
+      - file: executed/13_earthquakes_and_wind
   - caption: Back matter
     chapters:
       - file: reference

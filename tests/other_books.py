@@ -50,6 +50,12 @@ LIGHTER = {
         "chart_rtol": 0.1,
         "search_solves": 600,
     },
+    "13_earthquakes_and_wind": {
+        "pga_ladder": [1.0, 3.5],
+        "wind_speeds": [20.0, 40.0],
+        "realisations": 4,
+        "decay_amplitudes": [0.01, 1.0],
+    },
 }
 """Smaller budgets of the costliest searches and fewer force levels and mass ratios, given
 to those chapters (their own parameters, as a reader may set them) in the site and the
@@ -98,7 +104,7 @@ def family_chapters():
     return load_script("build_book").source_notebooks()[1:]
 
 
-SECONDS = {"08": 120, "12": 80, "07": 45, "09": 25, "11": 20, "01": 13, "06": 6}
+SECONDS = {"08": 120, "12": 80, "07": 45, "09": 25, "11": 20, "13": 14, "01": 13, "06": 6}
 """Seconds a chapter of the paper's book takes on the two-core machine (measured; the
 others take about 4 s), to start the longest first."""
 

@@ -148,6 +148,25 @@ def test_design_density_and_table(capsys):
     assert "ball_mass           10000         kg" in table
 
 
+def test_design_with_a_wind_and_an_earthquake_load_case(capsys):
+    from bva_lib.studies import earthquake, loads, records
+
+    document = run_json(capsys, "design", "--mass", "2e5", "--wind-speed", "30", "--drag-area",
+                        "30", "--record", "Kobe", "--pga", "2.5")  # fmt: skip
+    wind, quake = document["wind"], document["earthquake"]
+    variances = loads.wind_variances(PAPER, loads.DavenportWind(30.0, 30.0, 2e5))
+    assert wind["RMS x with the ball"] == pytest.approx(math.sqrt(variances["x"]), rel=1e-12)
+    assert wind["RMS acceleration without"] > wind["RMS acceleration with the ball"]
+    assert wind["ball inside the model"] is True and 0 < wind["friction rolling needs"] < 0.1
+    run = records.response_to(PAPER, earthquake.recorded_motion("Kobe").scaled(2.5))
+    assert quake["peak x with the ball"] == pytest.approx(run.peaks.x_peak, rel=1e-12)
+    assert quake["ball's largest angle"] == pytest.approx(run.peaks.eta_max, rel=1e-12)
+    assert "Kobe" in quake["load"] and quake["ball inside the model"] is True
+    assert main(["design", "--mass", "2e5", "--record", "Kobe"]) == 0
+    table = capsys.readouterr().out
+    assert "earthquake: peak acceleration with the ball" in table
+
+
 TOWER = "omega0: 0.85\nnu: 0.03\nn_x: 0.012\nf0_g: 0.012\n"
 
 
@@ -203,6 +222,19 @@ def test_options_override_the_file(capsys, tmp_path):
         (["simulate", "--omega", "1.3"], None, "--t-end"),
         (["design", "--mass", "-5"], None, "--mass"),
         (["design", "--mass", "1e5", "--density", "0"], None, "--density > 0 kg/m^3"),
+        (
+            ["design", "--mass", "1e5", "--wind-speed", "-3", "--drag-area", "30"],
+            None,
+            "--wind-speed > 0 m/s",
+        ),
+        (
+            ["design", "--mass", "1e5", "--wind-speed", "30", "--drag-area", "nan"],
+            None,
+            "--drag-area > 0 m^2",
+        ),
+        (["design", "--mass", "1e5", "--wind-speed", "30"], None, "go together"),
+        (["design", "--mass", "1e5", "--pga", "0"], None, "--pga > 0 m/s^2"),
+        (["design", "--mass", "1e5", "--record", "ElCentro"], None, "--record"),
         (["simulate", "--omega", "1.3", "--t-end", "0"], None, "--t-end > 0 s"),
         (
             ["simulate", "--omega", "1.3", "--t-end", "5", "--samples-per-period", "1"],

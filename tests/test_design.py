@@ -1,12 +1,15 @@
-"""Physical sizing of the absorber."""
+"""Physical sizing of the absorber, the dimensionless design chart and the contact stress."""
 
 import dataclasses
 import math
 
+import numpy as np
 import pytest
 
-from bva_lib import PAPER, frequency_response
+from bva_lib import PAPER, frequency_response, linear_response, system_from, tune
+from bva_lib.studies import design
 from bva_lib.studies.design import DENSITIES, size_absorber
+from bva_lib.studies.optimal import equivalent_tmd
 
 
 def test_sizing_from_mass_and_density():
@@ -21,6 +24,15 @@ def test_sizing_from_mass_and_density():
     assert d.carrier_amplitude >= response.x_amplitude[0] * (1 - 1e-9)
     assert d.ball_excursion == pytest.approx(PAPER.rbar * math.sin(d.ball_angle), rel=1e-12)
     assert d.in_contact and 0.3 < d.friction_needed < 0.4 and d.normal_min > 0
+    # the largest reaction, at the bottom of the largest swing: 1 + eta^2 (omega/omega_abs)^2
+    # / 1.4 to second order in the swing, omega near omega_abs
+    lowest, highest = (1 + d.ball_angle**2 * k / 1.4 for k in (0.8, 1.3))
+    assert lowest < d.normal_max < highest
+    contact = design.hertz_contact(d.normal_max * d.ball_mass * PAPER.g, d.ball_radius,
+                                   d.cavity_radius)  # fmt: skip
+    assert (
+        d.contact_pressure == contact.max_pressure and d.contact_radius == contact.contact_radius
+    )
 
 
 def test_a_lighter_ball_material_needs_a_bigger_ball():
@@ -57,3 +69,98 @@ def test_bad_input_is_named(options, named):
     with pytest.raises(ValueError) as error:
         size_absorber(PAPER, **({"carrier_mass": 1.0e5} | options))
     assert named in str(error.value)
+
+
+# ---------------------------------------------------------------- the dimensionless chart
+
+
+def test_chart_of_an_undamped_structure_is_nishihara_and_asamis_optimum():
+    mass_ratios = [0.01, 0.05, 0.1]
+    minimax = design.design_chart(mass_ratios, [0.0])
+    closed = design.design_chart(mass_ratios, [0.0], method="nishihara_asami")
+    for name in ("frequency_ratio", "absorber_damping", "amplification", "travel"):
+        assert getattr(minimax, name) == pytest.approx(getattr(closed, name), rel=1e-5), name
+    mu = minimax.effective_mass_ratio
+    assert mu == pytest.approx([(5 * m / 7) / (1 + 2 * m / 7) for m in mass_ratios], rel=1e-15)
+    assert (minimax.reduction == math.inf).all()
+
+
+@pytest.mark.parametrize(("omega0", "g", "f0"), [(0.85, 9.81, 0.2), (2.3, 9.7, 1.5)])
+def test_chart_holds_for_structures_of_any_frequency(omega0, g, f0):
+    """The chart's numbers, tuned on a structure of unit frequency, are those of another
+    structure with the same mass ratio and damping ratio, tuned on its own."""
+    chart = design.design_chart([0.04], [0.015], n_omega=4001)
+    share = 1 + 2 * 0.04 / 7
+    n_x = 0.015 * share * omega0 / math.sqrt(share)  # zeta_p = 0.015
+    structure = system_from({"omega0": omega0, "nu": 0.04, "n_x": n_x, "f0": f0, "g": g})
+    tuned = tune(structure, "minimax")
+    structure = dataclasses.replace(structure, rbar=tuned.rbar, n_eta=tuned.n_eta)
+    tmd = equivalent_tmd(structure)
+    static = f0 / omega0**2
+    assert tmd.primary_damping == pytest.approx(0.015, rel=1e-12)
+    assert tmd.frequency_ratio == pytest.approx(chart.frequency_ratio[0, 0], rel=1e-6)
+    assert tmd.absorber_damping == pytest.approx(chart.absorber_damping[0, 0], rel=1e-5)
+    assert tuned.peak / static == pytest.approx(chart.amplification[0, 0], rel=1e-6)
+    omega = [w * omega0 for w in np.linspace(0.5, 1.5, 4001)]
+    eta = np.abs(linear_response(structure, omega)[1])
+    assert structure.rbar * eta.max() / static == pytest.approx(chart.travel[0, 0], rel=1e-5)
+
+
+def test_chart_setting_reads_the_tuning_off_the_chart():
+    chart = design.design_chart([0.03, 0.05, 0.08], [0.01, 0.02292, 0.03])
+    rbar, n_eta = design.chart_setting(chart, PAPER)  # at a grid point: the tuning itself
+    tuned = tune(PAPER, "minimax")
+    assert rbar == pytest.approx(tuned.rbar, rel=1e-4) and n_eta == pytest.approx(
+        tuned.n_eta, rel=1e-3)  # fmt: skip
+    with pytest.raises(ValueError, match="the mass ratio 0.2 is outside the chart"):
+        design.chart_setting(chart, dataclasses.replace(PAPER, nu=0.2))
+
+
+def test_chart_bad_input():
+    with pytest.raises(ValueError, match="mass_ratios"):
+        design.design_chart([0.0, 0.05])
+    with pytest.raises(ValueError, match="structure_damping"):
+        design.design_chart([0.05], [1.0])
+    with pytest.raises(ValueError, match="method must be one of"):
+        design.design_chart([0.05], [0.0], method="best")
+
+
+# ---------------------------------------------------------------- Hertz's contact
+
+
+def test_hertz_contact_pressure_carries_the_load_and_obeys_its_compliance():
+    from scipy.integrate import quad
+
+    c = design.hertz_contact(1.0e5, 0.67, 5.2)
+    a, p0 = c.contact_radius, c.max_pressure
+    carried = quad(lambda rho: 2 * math.pi * rho * p0 * math.sqrt(1 - (rho / a) ** 2), 0, a)[0]
+    assert carried == pytest.approx(1.0e5, rel=1e-10)
+    # Hertz's load-approach law, N = 4/3 E* sqrt(R*) delta^(3/2)
+    law = 4 / 3 * c.effective_modulus * math.sqrt(c.effective_radius) * c.approach**1.5
+    assert law == pytest.approx(1.0e5, rel=1e-12)
+    e, v = design.ELASTIC["steel"]
+    assert c.effective_modulus == pytest.approx(e / (2 * (1 - v**2)), rel=1e-15)
+    assert c.effective_radius == pytest.approx(0.67 * 5.2 / (5.2 - 0.67), rel=1e-15)
+    assert c.max_shear == pytest.approx(0.31 * p0)
+
+
+def test_a_conforming_seat_spreads_the_contact():
+    flat = design.hertz_contact(5.0e4, 0.5, 1e9)  # a seat of huge radius: a flat plate
+    seat = design.hertz_contact(5.0e4, 0.5, 0.6)
+    assert flat.effective_radius == pytest.approx(0.5, rel=1e-8)
+    assert seat.contact_radius > flat.contact_radius and seat.max_pressure < flat.max_pressure
+    # p0 scales as (N E*^2 / R*^2)^(1/3)
+    ratio = (flat.effective_radius / seat.effective_radius) ** (2 / 3)
+    assert seat.max_pressure / flat.max_pressure == pytest.approx(ratio, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("arguments", "named"),
+    [((-1.0, 0.5, 1.0), "normal_force"), ((1.0, 0.5, 0.5), "cavity_radius"),
+     ((1.0, 0.0, 1.0), "ball_radius")],
+)  # fmt: skip
+def test_hertz_contact_bad_input(arguments, named):
+    with pytest.raises(ValueError, match=named):
+        design.hertz_contact(*arguments)
+    with pytest.raises(ValueError, match="ball Poisson ratio"):
+        design.hertz_contact(1.0, 0.5, 1.0, ball=(2e11, 0.5))

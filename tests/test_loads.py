@@ -96,6 +96,22 @@ def test_kanai_tajimi_spectrum():
     assert got[2] < 1e-6 * FIRM.s0
 
 
+@pytest.mark.parametrize("spectrum", [FIRM, SOFT], ids=["firm", "soft"])
+def test_kanai_tajimi_variance_is_the_spectrums_integral(spectrum):
+    from scipy.integrate import quad
+
+    def density(w):
+        return float(loads.kanai_tajimi(spectrum, [w])[0])
+
+    parts = [(0.0, spectrum.omega_g), (spectrum.omega_g, math.inf)]
+    total = sum(quad(density, a, b, limit=500, epsrel=1e-12)[0] for a, b in parts)
+    assert spectrum.variance == pytest.approx(total, rel=1e-9)
+    scaled = loads.KanaiTajimi.with_rms(1.5, spectrum.omega_g, spectrum.zeta_g)
+    assert math.sqrt(scaled.variance) == pytest.approx(1.5, rel=1e-14)
+    with pytest.raises(ValueError, match="rms"):
+        loads.KanaiTajimi.with_rms(0.0, spectrum.omega_g, spectrum.zeta_g)
+
+
 @pytest.mark.parametrize(
     ("arguments", "name"),
     [
@@ -208,12 +224,30 @@ def test_the_spectral_integral_of_a_white_force_is_the_lyapunov_variance(params)
     from scipy.linalg import solve_continuous_lyapunov
 
     s0 = 0.01
-    got = loads._integrated_variances(params, loads.force_transfer, lambda w: s0, [], 1e-10,
+    got = loads._integrated_variances(params, False, lambda w: s0, [], 1e-10,
                                       names=("x", "eta"))  # fmt: skip
     a, b = state_space(params)
     covariance = solve_continuous_lyapunov(a, -math.pi * s0 * (b @ b.T))
     assert got["x"] == pytest.approx(covariance[0, 0], rel=1e-8)
     assert got["eta"] == pytest.approx(covariance[1, 1], rel=1e-8)
+
+
+@pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
+def test_the_integrations_transfer_is_the_transfer_functions(params):
+    # the variance of a narrow band of white input, integrated, against the transfer
+    # functions' squares at its centre times its width
+    for ground, transfer in ((True, loads.base_transfer), (False, loads.force_transfer)):
+        for w in (0.3, params.omega0, 2.7):
+            band = (w * (1 - 1e-7), w * (1 + 1e-7))
+
+            def density(v, band=band):
+                return 1.0 if band[0] <= v <= band[1] else 0.0
+
+            got = loads._integrated_variances(params, ground, density, list(band), 1e-12)
+            exact = transfer(params, [w])
+            for name, value in got.items():
+                expected = abs(exact[name][0]) ** 2 * (band[1] - band[0])
+                assert value == pytest.approx(expected, rel=1e-6), (ground, w, name)
 
 
 def test_the_tuned_ball_calms_the_buffeted_carrier():

@@ -22,6 +22,7 @@ EXPECTED = [
     "10_explorer",
     "11_sliding",
     "12_spatial_motion",
+    "13_earthquakes_and_wind",
 ]
 WIDGET_PAGES = ["10_explorer"]  # figures are widget images, checked in test_browser.py
 

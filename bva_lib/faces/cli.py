@@ -16,6 +16,8 @@ Examples
     bva simulate --omega 1.3 --steady --f0-g 0.05
     bva sweep --omega-min 1.0 --omega-max 1.6 --n 31
     bva design --mass 2e5 --material concrete --params building.yaml
+    bva design --mass 2e5 --wind-speed 30 --drag-area 30
+    bva design --mass 2e5 --record Kobe --pga 2.5
 """
 
 import argparse
@@ -29,7 +31,10 @@ import sys
 import numpy as np
 import yaml
 
-from ..studies.design import DENSITIES, DENSITY_UNIT, AbsorberDesign, size_absorber
+from ..studies.design import DENSITIES, DENSITY_UNIT, ELASTIC, AbsorberDesign, size_absorber
+from ..studies.earthquake import RECORDS
+from ..studies.load_case import earthquake_case, wind_case
+from ..studies.loads import DavenportWind
 from ..studies.optimal import METHODS, tune
 from ..studies.response import frequency_response
 from ..studies.spatial import simulate_spatial, steady_state_spatial
@@ -159,6 +164,11 @@ def _add_design(subparsers, common):
     material.add_argument(
         "--material", choices=sorted(DENSITIES), help="ball material (default: steel)"
     )
+    load = parser.add_argument_group("a load case (besides the harmonic force)")
+    load.add_argument("--wind-speed", type=float, help="mean wind speed at 10 m, m/s (Davenport)")
+    load.add_argument("--drag-area", type=float, help="drag area C_D A of the mode, m^2")
+    load.add_argument("--record", choices=RECORDS, help="an earthquake record of gmspy")
+    load.add_argument("--pga", type=float, help="scale the record to this PGA, m/s^2")
     parser.set_defaults(handler=run_design)
 
 
@@ -404,13 +414,53 @@ def run_design(args, params):
     else:
         material = args.material or "steel"
         density = DENSITIES[material]
-    design = dataclasses.asdict(size_absorber(params, mass, density=density))
+    elastic = ELASTIC.get(material, ELASTIC["steel"])  # a custom density: a steel-like ball
+    cases = _load_cases(args, params, mass)
+    design = dataclasses.asdict(size_absorber(params, mass, density=density, ball=elastic))
     design_units = {"density": DENSITY_UNIT} | units(AbsorberDesign)
     quantities = [("material", material, ""), ("density", density, DENSITY_UNIT)]
     quantities += [(name, value, design_units[name]) for name, value in design.items()]
     document = {name: value for name, value, _ in quantities}
     document["units"] = design_units
+    for key, case in cases.items():
+        rows = _case_quantities(case)
+        quantities += [(f"{key}: {name}", value, unit) for name, value, unit in rows]
+        document[key] = {name: value for name, value, _ in rows}
     return document, format_quantities(quantities)
+
+
+def _load_cases(args, params, mass):
+    """The load cases the options ask for, checked before any computation."""
+    cases = {}
+    if args.wind_speed is not None or args.drag_area is not None:
+        if args.wind_speed is None or args.drag_area is None:
+            raise ValueError("--wind-speed and --drag-area go together (the wind load case)")
+        speed = validation.real("--wind-speed", args.wind_speed, low=0.0, low_open=True,
+                                unit="m/s")  # fmt: skip
+        area = validation.real("--drag-area", args.drag_area, low=0.0, low_open=True,
+                               unit="m^2")  # fmt: skip
+        cases["wind"] = wind_case(params, DavenportWind(speed, area, mass))
+    if args.record is not None or args.pga is not None:
+        pga = None if args.pga is None else validation.real(
+            "--pga", args.pga, low=0.0, low_open=True, unit="m/s^2")  # fmt: skip
+        cases["earthquake"] = earthquake_case(params, args.record or "Imperial_Valley", pga)
+    return cases
+
+
+def _case_quantities(case):
+    """(name, value, unit) of a :class:`~bva_lib.studies.load_case.LoadCase`."""
+    s = case.statistic
+    return [
+        ("load", case.load, ""),
+        (f"{s} x with the ball", case.x, "m"),
+        (f"{s} x without", case.x_bare, "m"),
+        (f"{s} acceleration with the ball", case.acceleration, "m/s^2"),
+        (f"{s} acceleration without", case.acceleration_bare, "m/s^2"),
+        ("ball's largest angle", case.eta_max, "rad"),
+        ("friction rolling needs", case.mu_max, ""),
+        ("ball inside the model", case.in_domain, ""),
+        ("outcome", case.message, ""),
+    ]
 
 
 # ---------------------------------------------------------------------------- output

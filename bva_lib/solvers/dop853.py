@@ -149,7 +149,7 @@ def _brentq(kind, p, t_old, h, y_old, F, xa, xb, which, y_tmp, g_tmp):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval):
+def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval, breaks):
     n = y0.size
     capacity = 256
     ts = np.empty(capacity + 1)
@@ -177,6 +177,7 @@ def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval):
         return (COMPLETED_CODE, -1, np.nan, ts[:1], hs[:0], y_olds[:0], Fs[:0],
                 y_eval[:i_eval], y)  # fmt: skip
     status, which, t_event = COMPLETED_CODE, -1, np.nan
+    next_break = 1  # with breaks > 0, steps end at t0 + k breaks (the kinks of an input)
     while True:
         # --- one step of RungeKutta._step_impl
         min_step = 10 * abs(np.nextafter(t, np.inf) - t)
@@ -192,6 +193,11 @@ def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval):
             t_new = t + h_abs
             if t_new - t_bound > 0:
                 t_new = t_bound
+            at_break = False
+            if breaks > 0:
+                t_break = t0 + next_break * breaks
+                if t_new >= t_break:
+                    t_new, at_break = t_break, True
             h = t_new - t
             h_abs = abs(h)
             K[0] = f
@@ -271,6 +277,8 @@ def _run(kind, p, n_events, t0, t_bound, y0, rtol, atol, max_step, t_eval):
         hs[steps] = h
         t_old = t
         t = t_new
+        if at_break:
+            next_break += 1
         y[:] = y_new
         f[:] = f_new
         steps += 1
@@ -373,7 +381,7 @@ EVENTS = {kernels.ROLLING: (0, 2), kernels.STICK: (0, 2, 3), kernels.SLIP: (0, 2
 
 
 def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
-        max_step=np.inf):  # fmt: skip
+        max_step=np.inf, breaks=0.0):  # fmt: skip
     """Integrate a model kernel from ``t_span[0]`` to ``t_span[1]`` (forwards).
 
     Parameters
@@ -394,6 +402,11 @@ def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
         Output times (sorted, inside ``t_span``).
     max_step : float
         Largest step, s.
+    breaks : float
+        With ``breaks > 0``, no step crosses a time ``t_span[0] + k breaks`` (k = 1, 2,
+        ...): each step ends at the next such time at the latest, so that the kinks of an
+        input sampled at that step (a record, linear between samples) fall on step ends
+        and every step integrates a smooth right-hand side. 0: no breaks (SciPy's steps).
 
     Returns
     -------
@@ -417,7 +430,7 @@ def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
     code, which, t_end, ts, hs, y_olds, Fs, y_eval, y_end = _run(
         int(kind), np.ascontiguousarray(parameters, dtype=float), int(n_events),
         float(t_span[0]), float(t_span[1]), y0, float(rtol), float(atol), float(max_step),
-        t_eval)  # fmt: skip
+        t_eval, float(breaks))  # fmt: skip
     states = np.vstack([y_olds, y_end[None]])
     return Run(code, which, t_end, ts, y_eval, DenseSolution(ts, hs, y_olds, Fs, y0), states)
 

@@ -60,7 +60,7 @@ class Integration:
 
 
 def integrate(rhs, t_span, y0, *, events=None, rtol=1e-10, atol=1e-12, method="DOP853",
-              t_eval=None, kernel=None):  # fmt: skip
+              t_eval=None, kernel=None, max_step=np.inf, breaks=0.0):  # fmt: skip
     """Integrate dy/dt = rhs(t, y) over ``t_span``, stopping at the first domain event.
 
     Parameters
@@ -75,8 +75,12 @@ def integrate(rhs, t_span, y0, *, events=None, rtol=1e-10, atol=1e-12, method="D
         ``{name: (function, message)}``: ``function(t, y)`` is positive inside the
         domain and crosses zero downwards at its limit; ``message`` is a format
         string with ``{t}`` describing the exit.
-    rtol, atol, method, t_eval
+    rtol, atol, method, t_eval, max_step
         As in :func:`scipy.integrate.solve_ivp`.
+    breaks : float
+        The step of a sampled input's kinks, s (0: none). The compiled route ends a step
+        at each of them (``breaks`` of :func:`bva_lib.solvers.dop853.run`); SciPy's takes
+        it as the largest step, so that no kink is stepped over unseen.
     kernel : (int, ndarray), optional
         The compiled kernel of the same equations and events, ``(kind, parameters)``
         of :mod:`bva_lib.system.kernels`, its events in the order of ``events``: with
@@ -89,13 +93,17 @@ def integrate(rhs, t_span, y0, *, events=None, rtol=1e-10, atol=1e-12, method="D
     """
     events = events or {}
     if kernel is not None and method == "DOP853":
-        return _integrate_compiled(kernel, t_span, y0, events, rtol, atol, t_eval)
+        return _integrate_compiled(kernel, t_span, y0, events, rtol, atol, t_eval, max_step,
+                                   breaks)  # fmt: skip
+    if breaks > 0:
+        max_step = min(max_step, breaks)
     functions = []
     for function, _ in events.values():
         function.terminal, function.direction = True, -1
         functions.append(function)
     result = solve_ivp(rhs, t_span, y0, method=method, rtol=rtol, atol=atol,
-                       events=functions or None, dense_output=True, t_eval=t_eval)  # fmt: skip
+                       events=functions or None, dense_output=True, t_eval=t_eval,
+                       max_step=max_step)  # fmt: skip
     if result.status < 0:
         return Integration(FAILED, f"the integrator failed at t = {result.t[-1]:.6g} s: "
                            f"{result.message}", None, result.t, result.y, result.sol)  # fmt: skip
@@ -110,12 +118,12 @@ def integrate(rhs, t_span, y0, *, events=None, rtol=1e-10, atol=1e-12, method="D
     return Integration(status, message, t_event, result.t, result.y, result.sol)
 
 
-def _integrate_compiled(kernel, t_span, y0, events, rtol, atol, t_eval):
+def _integrate_compiled(kernel, t_span, y0, events, rtol, atol, t_eval, max_step, breaks):
     from . import dop853
 
     kind, parameters = kernel
     run = dop853.run(kind, parameters, len(events), t_span, y0, rtol=rtol, atol=atol,
-                     t_eval=t_eval)  # fmt: skip
+                     t_eval=t_eval, max_step=max_step, breaks=breaks)  # fmt: skip
     if t_eval is None or run.code == dop853.FAILED_CODE:  # the steps (where it failed)
         t, y = run.ts, run.states.T
     else:

@@ -47,6 +47,7 @@ __all__ = [
     "davenport_spectrum",
     "wind_force_spectrum",
     "wind_variances",
+    "peak_factor",
     "kanai_tajimi",
     "spectral_variances",
     "lyapunov_variances",
@@ -99,6 +100,21 @@ class KanaiTajimi:
         for name, value in checked.items():  # stored as floats
             object.__setattr__(self, name, value)
 
+    @property
+    def variance(self):
+        """The ground acceleration's variance, the spectrum's integral over omega >= 0,
+        ``pi s0 omega_g (1 + 4 zeta_g^2) / (4 zeta_g)``, (m/s^2)^2."""
+        zg = self.zeta_g
+        return math.pi * self.s0 * self.omega_g * (1 + 4 * zg**2) / (4 * zg)
+
+    @classmethod
+    def with_rms(cls, rms, omega_g, zeta_g):
+        """The spectrum of the soil ``(omega_g, zeta_g)`` whose ground acceleration has the
+        RMS value ``rms`` (m/s^2, > 0): s0 from :attr:`variance`."""
+        rms = validation.real("rms", rms, low=0.0, low_open=True, unit="m/s^2")
+        shape = cls(1.0, omega_g, zeta_g)
+        return cls(rms**2 / shape.variance, shape.omega_g, shape.zeta_g)
+
 
 def kanai_tajimi(spectrum, omega):
     """The one-sided spectral density of a :class:`KanaiTajimi` ground acceleration.
@@ -114,7 +130,11 @@ def kanai_tajimi(spectrum, omega):
     ndarray
         (m/s^2)^2 / (rad/s), the shape of ``omega``.
     """
-    omega = validation.frequencies("omega", omega, allow_zero=True)
+    return _kanai_tajimi_at(spectrum, validation.frequencies("omega", omega, allow_zero=True))
+
+
+def _kanai_tajimi_at(spectrum, omega):
+    """The formula of :func:`kanai_tajimi` at a float or an array, unchecked."""
     wg, zg = spectrum.omega_g, spectrum.zeta_g
     filtered = 4 * zg**2 * wg**2 * omega**2
     return spectrum.s0 * (wg**4 + filtered) / ((wg**2 - omega**2) ** 2 + filtered)
@@ -246,18 +266,36 @@ def lyapunov_variances(params, spectrum):
     return {name: float(row @ covariance @ row) for name, row in rows.items()}
 
 
-def _integrated_variances(params, transfer, density, breaks, rtol, names=RESPONSES):
+def _integrated_variances(params, ground, density, breaks, rtol, names=RESPONSES):
     """The integral of abs(H)^2 S from 0 to infinity for the responses ``names`` of
-    ``transfer`` (:func:`base_transfer` or :func:`force_transfer`), ``density(omega)`` the
-    input's one-sided spectrum, by adaptive quadrature split at ``breaks`` and the modes."""
-    mass, _, stiffness, _ = linearisation(params)
+    :func:`base_transfer` (``ground`` True) or :func:`force_transfer`, ``density(omega)``
+    the input's one-sided spectrum at a float, by adaptive quadrature split at ``breaks``
+    and the modes. The transfer is the same 2x2 solve as theirs, written for one float
+    frequency (a test checks it against them), so that each of the quadrature's many
+    points costs microseconds."""
+    mass, damping, stiffness, _ = linearisation(params)
+    load = ground_load(params) if ground else linearisation(params)[3]
+    (m00, m01), (m10, m11) = mass.tolist()
+    (c00, c01), (c10, c11) = damping.tolist()
+    (k00, k01), (k10, k11) = stiffness.tolist()
+    b0, b1 = load.tolist()
+    base = 1.0 if ground else 0.0
+
+    def transfer(w):
+        a00, a01 = k00 - w * w * m00 + 1j * w * c00, k01 - w * w * m01 + 1j * w * c01
+        a10, a11 = k10 - w * w * m10 + 1j * w * c10, k11 - w * w * m11 + 1j * w * c11
+        det = a00 * a11 - a01 * a10
+        x = (a11 * b0 - a01 * b1) / det
+        eta = (a00 * b1 - a10 * b0) / det
+        return {"x": x, "eta": eta, "absolute_acceleration": base - w * w * x}
+
     modes = np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(mass, stiffness))))
     points = sorted({0.0, *[float(w) for w in modes if w > 0], *[float(b) for b in breaks]})
     out = {}
     for name in names:
 
         def integrand(w, name=name):
-            return float(abs(transfer(params, [w])[name][0]) ** 2 * density(w))
+            return abs(transfer(w)[name]) ** 2 * density(w)
 
         total = 0.0
         for low, high in zip(points[:-1], points[1:], strict=True):
@@ -285,8 +323,7 @@ def spectral_variances(params, spectrum, *, rtol=1e-10):
     dict of float
     """
     rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
-    return _integrated_variances(params, base_transfer,
-                                 lambda w: float(kanai_tajimi(spectrum, [w])[0]),
+    return _integrated_variances(params, True, lambda w: _kanai_tajimi_at(spectrum, w),
                                  [spectrum.omega_g], rtol)  # fmt: skip
 
 
@@ -460,7 +497,11 @@ def davenport_spectrum(wind, omega):
 
     ``S_u(omega) = S_u(f) / (2 pi)`` with f = omega / (2 pi) (see :class:`DavenportWind`).
     """
-    omega = validation.frequencies("omega", omega, allow_zero=True)
+    return _davenport_at(wind, validation.frequencies("omega", omega, allow_zero=True))
+
+
+def _davenport_at(wind, omega):
+    """The formula of :func:`davenport_spectrum` at a float or an array, unchecked."""
     u, kappa = wind.mean_speed, wind.surface_drag
     x = 1200 * omega / (2 * math.pi) / u
     # f S_u(f) / f, written without dividing by f: 4 kappa U^2 x (1200 / U) / (1 + x^2)^(4/3)
@@ -471,8 +512,13 @@ def davenport_spectrum(wind, omega):
 def wind_force_spectrum(wind, omega):
     """One-sided spectrum of the fluctuating drag per carrier mass, (m/s^2)^2 / (rad/s):
     ``(rho C_D A U / M)^2 chi^2 S_u(omega)``."""
+    return _wind_force_at(wind, validation.frequencies("omega", omega, allow_zero=True))
+
+
+def _wind_force_at(wind, omega):
+    """The formula of :func:`wind_force_spectrum` at a float or an array, unchecked."""
     scale = wind.air_density * wind.drag_area * wind.mean_speed / wind.carrier_mass
-    return scale**2 * wind.admittance * davenport_spectrum(wind, omega)
+    return scale**2 * wind.admittance * _davenport_at(wind, omega)
 
 
 def wind_variances(params, wind, *, rtol=1e-10):
@@ -498,6 +544,36 @@ def wind_variances(params, wind, *, rtol=1e-10):
     """
     rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
     gust_peak = 2 * math.pi * wind.mean_speed * math.sqrt(0.6) / 1200  # S_u's maximum
-    return _integrated_variances(params, force_transfer,
-                                 lambda w: float(wind_force_spectrum(wind, [w])[0]),
+    return _integrated_variances(params, False, lambda w: _wind_force_at(wind, w),
                                  [gust_peak], rtol)  # fmt: skip
+
+
+def peak_factor(rate, duration, absolute=True):
+    """Davenport's expected peak factor of a stationary Gaussian response: the mean of its
+    largest value over ``duration`` in units of its RMS value,
+
+        g = sqrt(2 ln(n)) + 0.5772 / sqrt(2 ln(n)),    n = nu T (2 nu T for the largest
+                                                            absolute value),
+
+    with nu the mean rate of up-crossings of zero (for a lightly damped structure about
+    its natural frequency in Hz) and T the duration. The largest absolute value counts
+    the crossings of both signs (the tests check it against Monte Carlo peaks).
+
+    Parameters
+    ----------
+    rate : float
+        nu, 1/s (> 0).
+    duration : float
+        T, s (> 0, with nu T > 1).
+    absolute : bool
+        The largest absolute value (default), or the largest value of one sign.
+
+    Returns
+    -------
+    float
+    """
+    rate = validation.real("rate", rate, low=0.0, low_open=True, unit="1/s")
+    duration = validation.real("duration", duration, low=1.0 / rate, low_open=True, unit="s")
+    count = (2.0 if absolute else 1.0) * rate * duration
+    root = math.sqrt(2 * math.log(count))
+    return root + 0.5772 / root

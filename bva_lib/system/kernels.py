@@ -23,7 +23,11 @@ limit), in this order: the cavity's equator ``pi/2 - |eta|``, the normal force p
 mass ``N`` (detachment) and, for the sliding model's stick and slip phases, the end of
 the phase (``mu_s N - |T|`` while sticking, ``s (rbar eta' + u)`` while slipping).
 
-The parameter array is made by :func:`parameters` (:func:`spatial_parameters`).
+The parameter array is made by :func:`parameters` (:func:`spatial_parameters`). For a
+sampled load it ends with a record (what it is, its start time, step and samples): a
+ground acceleration under the carrier or a force on it, which the planar kernels
+interpolate linearly in time (:func:`record_value`) and enter as
+:func:`bva_lib.system.model.free_equations` does.
 
 For the harmonic balance, :func:`rolling_residual` gives the residual r = M q'' - f of
 the rolling model and its partial derivatives at many phases in one compiled call
@@ -43,18 +47,21 @@ import numpy as np
 from .model import SPIN_INERTIA
 
 __all__ = ["ROLLING", "STICK", "SLIP", "SPATIAL", "parameters", "spatial_parameters",
-           "accelerations", "derivatives", "event_values", "rolling_residual",
-           "rolling_balance", "rolling_generator", "rolling_arclength_residual",
-           "orbit_extremes"]  # fmt: skip
+           "GROUND", "FORCE", "record_value", "accelerations", "derivatives", "event_values",
+           "rolling_residual", "rolling_balance", "rolling_generator",
+           "rolling_arclength_residual", "orbit_extremes"]  # fmt: skip
 
 ROLLING, STICK, SLIP, SPATIAL = 0, 1, 2, 3
 
 # positions in the parameter array
 _A11, _RBAR, _NU_RBAR, _W0_SQ, _TWO_NX, _TWO_NETA_RBAR, _G, _F0, _OMEGA = range(9)
 _SPIN, _SLIP, _MU_S, _MODE = range(9, 13)
+_RECORD_KIND, _RECORD_T0, _RECORD_DT, _RECORD = range(13, 17)  # a sampled load, if any
+GROUND, FORCE = 1.0, 2.0
+"""The two kinds of record, the ground's acceleration or a force per carrier mass (m/s^2)."""
 
 
-def parameters(params, omega, *, slip=0.0, mu_s=0.0, mode=0.0):
+def parameters(params, omega, *, slip=0.0, mu_s=0.0, mode=0.0, record=None):
     """The parameter array of the kernels.
 
     Parameters
@@ -68,15 +75,45 @@ def parameters(params, omega, *, slip=0.0, mu_s=0.0, mode=0.0):
         Static friction coefficient, for the end of a stick phase.
     mode : float
         +1 or -1, the slip direction, for the end of a slip phase.
+    record : (float, float, float, array_like), optional
+        A sampled load ``(kind, t0, dt, samples)``: :data:`GROUND` (the ground's
+        acceleration, x relative to the ground) or :data:`FORCE` (a force per carrier
+        mass on the carrier row, added to the harmonic one), the time of the first
+        sample (s), the step (s, > 0) and at least two samples (m/s^2), linear between
+        samples and zero outside the record. ``None``: no record.
 
     Returns
     -------
-    ndarray, shape (13,)
+    ndarray, shape (13,), or (17 + len(samples),) with a record
     """
     p = params
-    return np.array([1 + p.nu, p.rbar, p.nu * p.rbar, p.omega0**2, 2 * p.n_x,
-                     2 * p.n_eta * p.rbar, p.g, p.f0, omega, SPIN_INERTIA * p.rbar,
-                     slip, mu_s, mode], dtype=float)  # fmt: skip
+    constants = np.array([1 + p.nu, p.rbar, p.nu * p.rbar, p.omega0**2, 2 * p.n_x,
+                          2 * p.n_eta * p.rbar, p.g, p.f0, omega, SPIN_INERTIA * p.rbar,
+                          slip, mu_s, mode], dtype=float)  # fmt: skip
+    if record is None:
+        return constants
+    kind, t0, dt, samples = record
+    samples = np.asarray(samples, dtype=float).ravel()
+    if kind not in (GROUND, FORCE) or not (dt > 0 and len(samples) >= 2):
+        raise ValueError(f"record: needs the kind GROUND or FORCE, a step dt > 0 s and at "
+                         f"least two samples, got {kind!r}, dt = {dt!r} and "
+                         f"{len(samples)} samples")  # fmt: skip
+    return np.concatenate([constants, [kind, float(t0), float(dt)], samples])
+
+
+@numba.njit(cache=True, error_model="numpy")
+def record_value(p, t):
+    """The sampled load at ``t`` from the record in ``p``, m/s^2: linear between
+    samples, zero before the first and after the last (and without a record)."""
+    n = p.shape[0] - _RECORD
+    if n < 2:
+        return 0.0
+    s = (t - p[_RECORD_T0]) / p[_RECORD_DT]
+    if s < 0.0 or s > n - 1:
+        return 0.0
+    k = min(int(s), n - 2)
+    a = p[_RECORD + k]
+    return a + (s - k) * (p[_RECORD + k + 1] - a)
 
 
 def spatial_parameters(params, omega, *, direction=0.0, spin=0.0):
@@ -163,13 +200,19 @@ def accelerations(kind, p, t, y):
     eta, etad = y[2], y[3]
     s, c = math.sin(eta), math.cos(eta)
     a11, rbar, nu_rbar = p[_A11], p[_RBAR], p[_NU_RBAR]
-    b_x = (p[_F0] * math.sin(p[_OMEGA] * t) - p[_TWO_NX] * y[1] - p[_W0_SQ] * y[0]
-           - nu_rbar * s * etad * etad)  # fmt: skip
+    a_g = push = 0.0
+    if p.shape[0] > _RECORD:  # the ground's inertia -(1 + nu) a_g, cos(eta) a_g, or a force
+        if p[_RECORD_KIND] == GROUND:
+            a_g = record_value(p, t)
+        else:
+            push = record_value(p, t)
+    b_x = (p[_F0] * math.sin(p[_OMEGA] * t) + push - p[_TWO_NX] * y[1] - p[_W0_SQ] * y[0]
+           - nu_rbar * s * etad * etad - a11 * a_g)  # fmt: skip
     a12 = -nu_rbar * c
     if kind == SLIP:
         sm = p[_SLIP]
-        n0 = p[_G] * c + rbar * etad * etad
-        b_eta = -p[_G] * s - p[_TWO_NETA_RBAR] * etad - sm * n0
+        n0 = p[_G] * c + rbar * etad * etad + s * a_g
+        b_eta = -p[_G] * s - p[_TWO_NETA_RBAR] * etad - sm * n0 + c * a_g
         a21 = -c + sm * s
         det = a11 * rbar - a12 * a21
         x_dd = (b_x * rbar - a12 * b_eta) / det
@@ -177,12 +220,12 @@ def accelerations(kind, p, t, y):
         normal = n0 + x_dd * s
         return x_dd, eta_dd, -sm * normal, normal
     spin = p[_SPIN]
-    b_eta = -p[_G] * s - p[_TWO_NETA_RBAR] * etad
+    b_eta = -p[_G] * s - p[_TWO_NETA_RBAR] * etad + c * a_g
     a22 = rbar + spin
     det = a11 * a22 + a12 * c
     x_dd = (b_x * a22 - a12 * b_eta) / det
     eta_dd = (a11 * b_eta + c * b_x) / det
-    return x_dd, eta_dd, -spin * eta_dd, p[_G] * c + x_dd * s + rbar * etad * etad
+    return x_dd, eta_dd, -spin * eta_dd, p[_G] * c + (x_dd + a_g) * s + rbar * etad * etad
 
 
 @numba.njit(cache=True, error_model="numpy")

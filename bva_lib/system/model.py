@@ -26,6 +26,14 @@ which is (4.14) times -1. **Slipping** (:mod:`bva_lib.studies.sliding`): T = -s 
 with s the sign of the slip velocity. Both follow from :func:`free_equations` and
 :func:`normal_coefficients` with one term added to the mass matrix.
 
+**Base excitation** (:mod:`bva_lib.studies.earthquake`): when the carrier's support
+moves with a ground acceleration a_g(t), x is the carrier's displacement relative to
+the ground and the inertia terms take the absolute acceleration x'' + a_g of the
+carrier: the forces gain ``-(1 + nu) a_g`` in the carrier row and ``cos(eta) a_g`` in
+the ball row (``ground`` of :func:`free_equations`), and the normal force is (6.4) with
+x'' + a_g in place of x''. The friction pure rolling needs, (6.7), is unchanged: it
+holds the ball's accelerations only.
+
 The rolling mass matrix has determinant rbar (1.4 (1 + nu) - nu cos^2 eta) > 0,
 so it is never singular.
 """
@@ -64,7 +72,7 @@ def _signals(q, qd):
     return x, eta, xd, etad
 
 
-def free_equations(params, t, q, qd, omega):
+def free_equations(params, t, q, qd, omega, ground=0.0, force=0.0):
     """Mass matrix and forces of carrier and ball centre with the friction force left free.
 
     Parameters
@@ -76,45 +84,60 @@ def free_equations(params, t, q, qd, omega):
         ``(x, eta)`` in m, rad and their rates in m/s, rad/s.
     omega : float
         Forcing frequency, rad/s.
+    ground : float or ndarray
+        The ground's acceleration a_g at ``t``, m/s^2 (0: a fixed support); x is then
+        relative to the ground.
+    force : float or ndarray
+        A force per carrier mass at ``t`` besides the harmonic one (a sampled wind
+        force), m/s^2, on the carrier row.
 
     Returns
     -------
     mass : ndarray, shape (..., 2, 2)
         ``[[1 + nu, -nu rbar cos eta], [-cos eta, rbar]]``.
     force : ndarray, shape (..., 2)
-        Right-hand sides in m/s^2, without the friction force T.
+        Right-hand sides in m/s^2, without the friction force T; with a moving ground
+        the inertia of its acceleration, ``-(1 + nu) a_g`` and ``cos(eta) a_g``.
     friction_row : ndarray, shape (2,)
         Where T enters: ``(0, 1)`` (the ball-centre row only).
     """
     p = params
     x, eta, xd, etad = _signals(q, qd)
     s, c = np.sin(eta), np.cos(eta)
-    shape = np.broadcast_shapes(np.shape(t), x.shape, eta.shape, xd.shape, etad.shape)
+    shape = np.broadcast_shapes(np.shape(t), np.shape(ground), np.shape(force), x.shape,
+                                eta.shape, xd.shape, etad.shape)  # fmt: skip
     dtype = np.result_type(x, eta, xd, etad, float)  # complex for complex-step derivatives
     mass = np.empty(shape + (2, 2), dtype=dtype)
     mass[..., 0, 0] = 1 + p.nu
     mass[..., 0, 1] = -p.nu * p.rbar * c
     mass[..., 1, 0] = -c
     mass[..., 1, 1] = p.rbar
-    force = np.empty(shape + (2,), dtype=dtype)
-    force[..., 0] = -2 * p.n_x * xd - p.omega0**2 * x - p.nu * p.rbar * s * etad**2
-    force[..., 1] = -p.g * s - 2 * p.n_eta * p.rbar * etad
-    force += LOAD * (p.f0 * np.sin(omega * np.asarray(t, dtype=float)))[..., None]
-    return mass, force, np.array([0.0, 1.0])
+    force_total = p.f0 * np.sin(omega * np.asarray(t, dtype=float)) + force
+    right = np.empty(shape + (2,), dtype=dtype)
+    right[..., 0] = -2 * p.n_x * xd - p.omega0**2 * x - p.nu * p.rbar * s * etad**2
+    right[..., 1] = -p.g * s - 2 * p.n_eta * p.rbar * etad
+    right += LOAD * np.asarray(force_total)[..., None]
+    if np.any(ground != 0):  # the ground's inertia: minus the first column of the mass
+        right[..., 0] -= (1 + p.nu) * ground
+        right[..., 1] += c * ground
+    return mass, right, np.array([0.0, 1.0])
 
 
-def normal_coefficients(params, q, qd):
+def normal_coefficients(params, q, qd, ground=0.0):
     """The normal force per ball mass as ``N = n0 + n1 @ q''`` (6.4).
+
+    ``ground`` is the ground's acceleration a_g, m/s^2 (:func:`free_equations`), with
+    q'' relative to the ground.
 
     Returns
     -------
     n0 : ndarray
-        ``g cos eta + rbar eta'^2``, m/s^2.
+        ``g cos eta + rbar eta'^2 + a_g sin eta``, m/s^2.
     n1 : ndarray, shape (..., 2)
         ``(sin eta, 0)``: the part proportional to the accelerations.
     """
     _, eta, _, etad = _signals(q, qd)
-    n0 = params.g * np.cos(eta) + params.rbar * etad**2
+    n0 = params.g * np.cos(eta) + params.rbar * etad**2 + ground * np.sin(eta)
     n1 = np.stack([np.sin(eta), np.zeros_like(eta)], axis=-1)
     return n0, n1
 
@@ -137,9 +160,10 @@ def mass_matrix(params, q):
     return _rolling(params, mass, row)
 
 
-def forces(params, t, q, qd, omega):
-    """Forces f(t, q, q') of the rolling model, M(q) q'' = f, shape (..., 2), m/s^2."""
-    return free_equations(params, t, q, qd, omega)[1]
+def forces(params, t, q, qd, omega, ground=0.0, force=0.0):
+    """Forces f(t, q, q') of the rolling model, M(q) q'' = f, shape (..., 2), m/s^2
+    (``ground`` and ``force`` as in :func:`free_equations`)."""
+    return free_equations(params, t, q, qd, omega, ground, force)[1]
 
 
 def residual(params, t, q, qd, qdd, omega):
@@ -175,7 +199,7 @@ def residual_partials(params, t, q, qd, qdd, omega):
     return dq, dqd, dqdd
 
 
-def accelerations(params, t, y, omega):
+def accelerations(params, t, y, omega, ground=0.0, force=0.0):
     """Accelerations of the carrier and the ball from the nonlinear rolling model.
 
     Parameters
@@ -188,16 +212,20 @@ def accelerations(params, t, y, omega):
         State ``(x, x_dot, eta, eta_dot)`` in m, m/s, rad, rad/s.
     omega : float
         Forcing frequency, rad/s.
+    ground, force : float or ndarray
+        The ground's acceleration and a force per carrier mass at ``t``, m/s^2
+        (:func:`bva_lib.system.model.free_equations`).
 
     Returns
     -------
     x_ddot, eta_ddot : float or ndarray
-        Carrier acceleration (m/s^2) and ball angular acceleration (rad/s^2).
+        Carrier acceleration (m/s^2, relative to the ground) and ball angular
+        acceleration (rad/s^2).
     """
     x, xd, eta, etad = (np.asarray(v) * 1.0 for v in y)
     mass = mass_matrix(params, (x, eta))
-    force = forces(params, t, (x, eta), (xd, etad), omega)
-    qdd = np.linalg.solve(mass, force[..., None])[..., 0]
+    right = forces(params, t, (x, eta), (xd, etad), omega, ground, force)
+    qdd = np.linalg.solve(mass, right[..., None])[..., 0]
     return qdd[..., 0], qdd[..., 1]
 
 
@@ -317,7 +345,8 @@ def contact_forces(params, q, qd, qdd):
     ----------
     params : Params
     q, qd, qdd : sequence of two float or ndarray
-        ``(x, eta)``, their rates and accelerations.
+        ``(x, eta)``, their rates and accelerations; on a moving ground x'' is the
+        carrier's absolute acceleration x'' + a_g.
 
     Returns
     -------
@@ -367,16 +396,37 @@ def energy(params, y):
     return kinetic + potential
 
 
-def power(params, t, y, omega):
+def power(params, t, y, omega, ground=0.0, force=0.0):
     """Power of the external force and power dissipated by the two dampers, per carrier mass.
+
+    Parameters
+    ----------
+    params : Params
+    t : float or ndarray
+        Time, s.
+    y : array_like, shape (4,) or (4, n)
+        State ``(x, x_dot, eta, eta_dot)``.
+    omega : float
+        Forcing frequency, rad/s.
+    ground : float or ndarray
+        The ground's acceleration at ``t``, m/s^2
+        (:func:`bva_lib.system.model.free_equations`); its inertia does the work
+        ``-a_g ((1 + nu) x' - nu rbar cos(eta) eta')`` on the relative motion.
+    force : float or ndarray
+        A force per carrier mass besides the harmonic one, m/s^2
+        (:func:`bva_lib.system.model.free_equations`).
 
     Returns
     -------
     input_power, dissipated_power : float or ndarray
-        ``f0 sin(omega t) x'`` and ``2 n_x x'^2 + 2 n_eta nu rbar^2 eta'^2``, W/kg.
-        Along a solution, d(energy)/dt = input_power - dissipated_power.
+        ``f0 sin(omega t) x'`` (plus the ground's share) and
+        ``2 n_x x'^2 + 2 n_eta nu rbar^2 eta'^2``, W/kg. Along a solution,
+        d(energy)/dt = input_power - dissipated_power, with the energy of
+        :func:`bva_lib.system.model.energy` (relative to the ground).
     """
     xd, etad = np.asarray(y[1], dtype=float), np.asarray(y[3], dtype=float)
+    eta = np.asarray(y[2], dtype=float)
     p = params
     dissipated = 2 * p.n_x * xd**2 + 2 * p.n_eta * p.nu * p.rbar**2 * etad**2
-    return p.f0 * np.sin(omega * t) * xd, dissipated
+    momentum = (1 + p.nu) * xd - p.nu * p.rbar * np.cos(eta) * etad  # relative, per M
+    return (p.f0 * np.sin(omega * t) + force) * xd - ground * momentum, dissipated
