@@ -64,6 +64,16 @@ sphinx:
       - [py:mod, 'concurrent\.futures']
     html_context:
       default_mode: light
+    # The sidebar lists the chapters and the reference, not the reference's module pages
+    # (the reference links each): 7 kB less on every page of the site. These theme options
+    # replace the ones Jupyter Book derives from html: and launch_buttons: above, so they
+    # repeat them.
+    html_theme_options:
+      home_page_in_toc: true
+      use_download_button: true
+      use_repository_button: false
+      launch_buttons: {notebook_interface: classic, binderhub_url: "", thebe: false}
+      max_navbar_depth: 1
     html_show_copyright: false
     numfig: true
     numfig_format:

@@ -25,6 +25,7 @@ parts:
       - file: executed/11_sliding
       - file: executed/12_spatial_motion
       - file: executed/13_earthquakes_and_wind
+      - file: executed/14_designing_an_absorber
   - caption: Back matter
     chapters:
       - file: reference

@@ -103,7 +103,8 @@ def _finish_executed(path, cpu_seconds=None):
             for key in data:  # shown figures and glued ones (papermill's record of a glue)
                 if key.endswith("image/png"):
                     data[key] = compact_figure(data[key])
-    path.write_text(json.dumps(notebook, indent=1, ensure_ascii=False) + "\n")
+    # compact JSON: the site offers this file for download, and indentation is a twentieth
+    path.write_text(json.dumps(notebook, ensure_ascii=False, separators=(",", ":")) + "\n")
 
 
 def compact_figure(png_base64):
@@ -116,11 +117,13 @@ def compact_figure(png_base64):
     book's 38 figures: at most 9 % of the pixels change, 99 % of all pixels are within
     5 of 255 levels of the original, and the largest change (68 levels) is on a few
     antialiased edge pixels. A figure with transparent pixels is left as it is.
+    The palette image is then recompressed losslessly by oxipng (``pyoxipng``).
     Deterministic: the same figure gives the same bytes.
     """
     import base64
     import io
 
+    import oxipng
     from PIL import Image
 
     image = Image.open(io.BytesIO(base64.b64decode(png_base64)))
@@ -131,7 +134,10 @@ def compact_figure(png_base64):
     )
     buffer = io.BytesIO()
     palette.save(buffer, format="PNG", optimize=True)
-    return base64.b64encode(buffer.getvalue()).decode() + "\n"
+    # then oxipng's lossless search of filters and compression: the same pixels in about
+    # 10 % fewer bytes (measured on the book's 51 figures, 0.09 s each)
+    squeezed = oxipng.optimize_from_memory(buffer.getvalue(), level=2)
+    return base64.b64encode(squeezed).decode() + "\n"
 
 
 def _failure_message(notebook, error):
@@ -410,9 +416,24 @@ def _prune_site(html_dir):
         (static / "scripts" / name).unlink(missing_ok=True)
     for page in Path(html_dir).rglob("*.html"):
         text = page.read_text()
-        pruned = FONTAWESOME_SCRIPT.sub("", text)
+        pruned = compact_html(FONTAWESOME_SCRIPT.sub("", text))
         if pruned != text:
             page.write_text(pruned)
+
+
+# Where whitespace is the content: preformatted text, scripts, styles, form fields.
+_VERBATIM = re.compile(r"(<pre\b.*?</pre>|<textarea\b.*?</textarea>|<script\b.*?</script>"
+                       r"|<style\b.*?</style>)", re.S)  # fmt: skip
+
+
+def compact_html(text):
+    """A page without the indentation the theme's templates leave: every run of
+    whitespace that holds a line break becomes one line break, outside preformatted
+    text, scripts, styles and form fields (where a browser shows the same page: HTML
+    collapses such runs anyway). About 3 % of the site's pages."""
+    parts = _VERBATIM.split(text)
+    return "".join(part if k % 2 else re.sub(r"[ \t]*\n\s*", "\n", part)
+                   for k, part in enumerate(parts))  # fmt: skip
 
 
 def notebook_parameters(notebook, system):

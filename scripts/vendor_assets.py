@@ -47,7 +47,10 @@ class Package:
         return f"{self.name.lstrip('@').replace('/', '-')}-{self.version}.tgz"
 
 
-FONTS = ("woff2", "woff")
+FONTS = ("woff2",)
+"""The widget manager's font formats the site serves: woff2, which every current browser
+reads (the browser tests record each request; older formats are asked for only when it
+is missing)."""
 
 # The TeX extensions MathJax autoloads for the macros the pages use (measured: the book's
 # pages ask for boldsymbol only). A page that needs another one asks for a file the site
@@ -93,7 +96,9 @@ PACKAGES = (
             # the widget modules' own public path (see book/_js/widgets-config.js)
             **{f"package/dist/*.{ext}": "npm/@jupyter-widgets" for ext in FONTS},
         },
-        # woff2 and woff are the fonts every browser reads: not the svg, ttf and eot copies
+        # woff2 is the font format every current browser reads (FONTS): not the woff, svg,
+        # ttf and eot copies; the pages ask for the fonts both in dist/ (the manager's
+        # style sheet) and at the modules' public path, so both hold them
         exclude=(
             "*.map",
             "embed.js",
@@ -102,6 +107,7 @@ PACKAGES = (
             "*.svg",
             "*.ttf",
             "*.eot",
+            "*.woff",
         ),  # fmt: skip
     ),
 )

@@ -56,6 +56,11 @@ LIGHTER = {
         "realisations": 4,
         "decay_amplitudes": [0.01, 1.0],
     },
+    "14_designing_an_absorber": {
+        "chart_mass_ratios": [0.01, 0.05],
+        "chart_damping": [0.0, 0.05],
+        "realisations": 2,
+    },
 }
 """Smaller budgets of the costliest searches and fewer force levels and mass ratios, given
 to those chapters (their own parameters, as a reader may set them) in the site and the
@@ -104,7 +109,17 @@ def family_chapters():
     return load_script("build_book").source_notebooks()[1:]
 
 
-SECONDS = {"08": 120, "12": 80, "07": 45, "09": 25, "11": 20, "13": 14, "01": 13, "06": 6}
+SECONDS = {
+    "08": 120,
+    "12": 80,
+    "07": 45,
+    "09": 25,
+    "11": 20,
+    "13": 14,
+    "14": 12,
+    "01": 13,
+    "06": 6,
+}
 """Seconds a chapter of the paper's book takes on the two-core machine (measured; the
 others take about 4 s), to start the longest first."""
 

@@ -107,13 +107,22 @@ def test_chart_holds_for_structures_of_any_frequency(omega0, g, f0):
 
 
 def test_chart_setting_reads_the_tuning_off_the_chart():
-    chart = design.design_chart([0.03, 0.05, 0.08], [0.01, 0.02292, 0.03])
+    chart = design.design_chart([0.03, 0.05, 0.08], [0.01, 0.02292])
     rbar, n_eta = design.chart_setting(chart, PAPER)  # at a grid point: the tuning itself
     tuned = tune(PAPER, "minimax")
     assert rbar == pytest.approx(tuned.rbar, rel=1e-4) and n_eta == pytest.approx(
         tuned.n_eta, rel=1e-3)  # fmt: skip
     with pytest.raises(ValueError, match="the mass ratio 0.2 is outside the chart"):
         design.chart_setting(chart, dataclasses.replace(PAPER, nu=0.2))
+
+
+def test_chart_axes_are_sorted_and_a_single_value_cannot_be_read():
+    shuffled = design.design_chart([0.08, 0.03, 0.05, 0.03], [0.02, 0.0])
+    assert list(shuffled.mass_ratio) == [0.03, 0.05, 0.08]
+    assert list(shuffled.structure_damping) == [0.0, 0.02]
+    single = design.design_chart([0.05], [0.0, 0.05])
+    with pytest.raises(ValueError, match="one value of the mass ratio only"):
+        design.chart_setting(single, PAPER)
 
 
 def test_chart_bad_input():
@@ -128,13 +137,16 @@ def test_chart_bad_input():
 # ---------------------------------------------------------------- Hertz's contact
 
 
-def test_hertz_contact_pressure_carries_the_load_and_obeys_its_compliance():
-    from scipy.integrate import quad
-
+def test_hertz_contact_against_its_approach_written_another_way():
     c = design.hertz_contact(1.0e5, 0.67, 5.2)
     a, p0 = c.contact_radius, c.max_pressure
-    carried = quad(lambda rho: 2 * math.pi * rho * p0 * math.sqrt(1 - (rho / a) ** 2), 0, a)[0]
-    assert carried == pytest.approx(1.0e5, rel=1e-10)
+    # Johnson (1985), eq. 4.23: delta = (9 N^2 / (16 R* E*^2))^(1/3), p0 = (6 N E*^2 /
+    # (pi^3 R*^2))^(1/3), written here from the radii and the moduli, not from a
+    e, v = design.ELASTIC["steel"]
+    modulus, radius = e / (2 * (1 - v**2)), 0.67 * 5.2 / (5.2 - 0.67)
+    assert c.approach == pytest.approx((9 * 1e10 / (16 * radius * modulus**2)) ** (1 / 3))
+    assert p0 == pytest.approx((6 * 1e5 * modulus**2 / (math.pi**3 * radius**2)) ** (1 / 3))
+    assert a == pytest.approx(math.sqrt(c.approach * radius), rel=1e-12)
     # Hertz's load-approach law, N = 4/3 E* sqrt(R*) delta^(3/2)
     law = 4 / 3 * c.effective_modulus * math.sqrt(c.effective_radius) * c.approach**1.5
     assert law == pytest.approx(1.0e5, rel=1e-12)

@@ -75,6 +75,38 @@ def test_kernel_with_a_record_is_the_definition(params, what, slip):
     assert kernels.record_value(p, 0.29) == 0.0 and kernels.record_value(p, 7.0) == 0.0
 
 
+def test_a_record_of_zeros_and_bad_breaks():
+    zeros = records.Record(np.zeros(100), 0.01, name="quiet")
+    with pytest.raises(ValueError, match="quiet: a record of zeros cannot be scaled"):
+        zeros.scaled(1.0)
+    run = records.response_to(PAPER, zeros)
+    assert run.valid and np.all(run.x == 0.0)
+    with pytest.raises(ValueError, match="record"):
+        kernels.parameters(PAPER, 1.0, record=(kernels.GROUND, math.nan, 0.01, [1.0, 2.0]))
+    with pytest.raises(ValueError, match="record"):
+        kernels.parameters(PAPER, 1.0, record=(kernels.GROUND, 0.0, 0.01, [1.0, math.inf]))
+
+
+def test_steps_end_at_the_breaks_and_none_crosses_one():
+    from bva_lib.solvers import dop853
+
+    p = kernels.parameters(PAPER, 1.0, record=(kernels.FORCE,) + random_record(5))
+    run = dop853.run(kernels.ROLLING, p, 2, (0.0, 6.5), np.zeros(4), rtol=1e-9, atol=1e-12,
+                     breaks=0.02)  # fmt: skip
+    index = run.ts / 0.02
+    ends = np.isclose(index, np.round(index), rtol=0, atol=1e-9)
+    assert ends.sum() >= 6.5 / 0.02 - 1  # a step ends at every break
+    k = np.floor(index[:-1] + 1e-9)  # no step from one break interval into the next but one
+    assert np.all(index[1:] <= k + 1 + 1e-9)
+    plain = dop853.run(kernels.ROLLING, p, 2, (0.0, 6.5), np.zeros(4), rtol=1e-9, atol=1e-12)
+    again = dop853.run(kernels.ROLLING, p, 2, (0.0, 6.5), np.zeros(4), rtol=1e-9, atol=1e-12,
+                       breaks=0.0)  # fmt: skip
+    assert np.array_equal(plain.ts, again.ts)
+    with pytest.raises(ValueError, match="breaks"):
+        dop853.run(kernels.ROLLING, p, 2, (0.0, 1.0), np.zeros(4), rtol=1e-9, atol=1e-12,
+                   breaks=math.nan)  # fmt: skip
+
+
 def test_a_record_needs_a_kind_a_step_and_samples():
     with pytest.raises(ValueError, match="record"):
         kernels.parameters(PAPER, 1.0, record=(3.0, 0.0, 0.01, [1.0, 2.0]))

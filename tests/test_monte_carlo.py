@@ -8,6 +8,7 @@ that sum against the spectral integral of the loads module up to the cutoff; the
 nonlinear Monte Carlo against the linear one for a weak load.
 """
 
+import dataclasses
 import math
 from concurrent.futures import ProcessPoolExecutor
 
@@ -26,16 +27,18 @@ RMS_OF = {"x": "x_rms", "eta": "eta_rms", "absolute_acceleration": "acceleration
 
 
 def direct_sum(density, duration, seed, dt, cutoff):
-    d_omega = math.pi / duration
+    steps = int(round(duration / dt))
+    d_omega = math.pi / (steps * dt)
     omega = (np.arange(max(1, int(cutoff / d_omega))) + 0.5) * d_omega
     amplitude = np.sqrt(2 * density(omega) * d_omega)
     phase = np.random.default_rng(seed).uniform(0, 2 * math.pi, omega.size)
-    t = np.arange(int(round(duration / dt))) * dt
+    t = np.arange(steps) * dt
     return np.cos(t[:, None] * omega + phase) @ amplitude
 
 
 @pytest.mark.parametrize(("duration", "dt", "cutoff"), [(20.0, 0.01, None), (33.3, 0.02, 40.0),
-                                                        (10.0, 0.05, 1.0)])  # fmt: skip
+                                                        (10.0, 0.05, 1.0), (10.0, 0.3, None),
+                                                        (10.05, 0.1, 20.0)])  # fmt: skip
 def test_spectral_sample_is_its_sum_of_cosines(duration, dt, cutoff):
     def density(omega):
         return 1.0 / (1.0 + (omega - 3.0) ** 2)
@@ -64,10 +67,10 @@ def test_monte_carlo_is_reproducible_bit_for_bit_and_on_an_executor():
 @pytest.mark.parametrize("params", [PAPER, OTHER])
 @pytest.mark.parametrize("load", [WIND, FIRM])
 def test_linear_monte_carlo_agrees_with_the_spectral_result(params, load):
-    dt = 0.05 if load is WIND else 0.02
-    run = mc.monte_carlo(params, load, realisations=24, duration=600.0, seed=4, dt=dt,
+    dt, duration = (0.05, 600.0) if load is WIND else (0.04, 300.0)
+    run = mc.monte_carlo(params, load, realisations=24, duration=duration, seed=4, dt=dt,
                          model="linear")  # fmt: skip
-    expected = mc.discrete_variances(params, load, duration=600.0, dt=dt)
+    expected = mc.discrete_variances(params, load, duration=duration, dt=dt)
     for name, figure in RMS_OF.items():
         error = run.standard_error(figure)
         assert 0 < error < 0.05 * run.mean(figure), figure
@@ -124,6 +127,20 @@ def test_a_realisation_outside_the_model_makes_the_figures_nan():
     assert math.isnan(run.mean("x_rms")) and math.isnan(run.standard_error("x_peak"))
 
 
+def test_undamped_systems_and_bad_densities_are_refused():
+    undamped = dataclasses.replace(PAPER, n_x=0.0, n_eta=0.0)
+    with pytest.raises(ValueError, match="undamped mode"):
+        mc.warm_up_time(undamped)
+    with pytest.raises(ValueError, match="density must give finite values"):
+        records.spectral_sample(lambda w: -np.ones_like(w), duration=10.0, seed=1, dt=0.1)
+    with pytest.raises(ValueError, match="density must give finite values"):
+        records.spectral_sample(lambda w: np.full_like(w, np.nan), duration=10.0, seed=1, dt=0.1)
+    with pytest.raises(ValueError, match="warm_up"):  # fewer than ten samples would be kept
+        mc.monte_carlo(PAPER, WIND, realisations=1, duration=10.0, seed=1, dt=0.3, warm_up=9.5)
+    with pytest.raises(ValueError, match="duration"):
+        loads.peak_factor(0.2, 20.0)
+
+
 def test_bad_input():
     with pytest.raises(ValueError, match="load must be a DavenportWind or a KanaiTajimi"):
         mc.monte_carlo(PAPER, 3.0, realisations=2, duration=100.0, seed=1)
@@ -148,9 +165,9 @@ def test_davenports_peak_factor_against_the_monte_carlo_peaks():
     """The linear carrier's mean largest |x| over its RMS, from 48 realisations, against the
     peak factor with the up-crossing rate of its displacement (crossings of both signs)."""
     run = mc.monte_carlo(PAPER, WIND, realisations=48, duration=700.0, seed=21, warm_up=100.0,
-                         model="linear")  # fmt: skip
-    expected = mc.discrete_variances(PAPER, WIND, duration=700.0, dt=0.05)
-    omega = (np.arange(14000) + 0.5) * math.pi / 700.0
+                         dt=0.1, model="linear")  # fmt: skip
+    expected = mc.discrete_variances(PAPER, WIND, duration=700.0, dt=0.1)
+    omega = (np.arange(7000) + 0.5) * math.pi / 700.0
     weights = np.abs(loads.force_transfer(PAPER, omega)["x"]) ** 2 * loads.wind_force_spectrum(
         WIND, omega)  # fmt: skip
     rate = math.sqrt(np.sum(omega**2 * weights) / np.sum(weights)) / (2 * math.pi)

@@ -23,6 +23,7 @@ EXPECTED = [
     "11_sliding",
     "12_spatial_motion",
     "13_earthquakes_and_wind",
+    "14_designing_an_absorber",
 ]
 WIDGET_PAGES = ["10_explorer"]  # figures are widget images, checked in test_browser.py
 

@@ -52,7 +52,8 @@ def test_each_layer_and_module_has_its_page(site):
             page = site / "_api" / f"{name}.html"
             assert page.is_file(), f"no page for {name} in the library reference"
             assert f"module-{name}" in _anchors(page), f"{page.name} does not document {name}"
-        assert f"_api/{package.__name__}.html" in _hrefs(site / "reference.html")
+        pages = {href.split("#")[0] for href in _hrefs(site / "reference.html")}
+        assert f"_api/{package.__name__}.html" in pages  # its table links the layer's page
 
 
 def test_intro_links_to_the_reference(site):

@@ -167,7 +167,11 @@ def _add_design(subparsers, common):
     load = parser.add_argument_group("a load case (besides the harmonic force)")
     load.add_argument("--wind-speed", type=float, help="mean wind speed at 10 m, m/s (Davenport)")
     load.add_argument("--drag-area", type=float, help="drag area C_D A of the mode, m^2")
-    load.add_argument("--record", choices=RECORDS, help="an earthquake record of gmspy")
+    load.add_argument(
+        "--record",
+        choices=RECORDS,
+        help="an earthquake record of gmspy (default with --pga: Imperial_Valley)",
+    )
     load.add_argument("--pga", type=float, help="scale the record to this PGA, m/s^2")
     parser.set_defaults(handler=run_design)
 
@@ -430,8 +434,8 @@ def run_design(args, params):
 
 
 def _load_cases(args, params, mass):
-    """The load cases the options ask for, checked before any computation."""
-    cases = {}
+    """The load cases the options ask for, every option checked before any computation."""
+    wind = pga = None
     if args.wind_speed is not None or args.drag_area is not None:
         if args.wind_speed is None or args.drag_area is None:
             raise ValueError("--wind-speed and --drag-area go together (the wind load case)")
@@ -439,10 +443,14 @@ def _load_cases(args, params, mass):
                                 unit="m/s")  # fmt: skip
         area = validation.real("--drag-area", args.drag_area, low=0.0, low_open=True,
                                unit="m^2")  # fmt: skip
-        cases["wind"] = wind_case(params, DavenportWind(speed, area, mass))
-    if args.record is not None or args.pga is not None:
-        pga = None if args.pga is None else validation.real(
-            "--pga", args.pga, low=0.0, low_open=True, unit="m/s^2")  # fmt: skip
+        wind = DavenportWind(speed, area, mass)
+    quake = args.record is not None or args.pga is not None
+    if args.pga is not None:
+        pga = validation.real("--pga", args.pga, low=0.0, low_open=True, unit="m/s^2")
+    cases = {}
+    if wind is not None:
+        cases["wind"] = wind_case(params, wind)
+    if quake:
         cases["earthquake"] = earthquake_case(params, args.record or "Imperial_Valley", pga)
     return cases
 

@@ -405,8 +405,9 @@ def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
     breaks : float
         With ``breaks > 0``, no step crosses a time ``t_span[0] + k breaks`` (k = 1, 2,
         ...): each step ends at the next such time at the latest, so that the kinks of an
-        input sampled at that step (a record, linear between samples) fall on step ends
-        and every step integrates a smooth right-hand side. 0: no breaks (SciPy's steps).
+        input sampled at that step (a record, linear between samples, starting at
+        ``t_span[0]``) fall on step ends and every step integrates a smooth right-hand
+        side. 0: no breaks (SciPy's steps).
 
     Returns
     -------
@@ -425,6 +426,8 @@ def run(kind, parameters, n_events, t_span, y0, *, rtol, atol, t_eval=None,
                          f"got {n_events!r}")  # fmt: skip
     if not t_span[1] >= t_span[0]:
         raise ValueError(f"t_span: the end must not come before the start, got {t_span!r}")
+    if not (math.isfinite(breaks) and breaks >= 0):
+        raise ValueError(f"breaks must be a finite step >= 0 s, got {breaks!r}")
     t_eval = np.ascontiguousarray(np.empty(0) if t_eval is None else t_eval, dtype=float)
     y0 = np.array(y0, dtype=float)  # a contiguous copy
     code, which, t_end, ts, hs, y_olds, Fs, y_eval, y_end = _run(

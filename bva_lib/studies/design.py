@@ -70,7 +70,8 @@ class AbsorberDesign:
         Smallest normal reaction over the band, in ball weights.
     normal_max : float
         Largest normal reaction, in ball weights, over the steady state of the frequency
-        of the largest swing (NaN if the ball leaves the model's domain).
+        of the largest swing (NaN if the ball leaves the model's domain or that steady
+        state does not converge).
     contact_pressure, contact_radius : float
         Hertz's largest pressure p0 (Pa) and contact radius a (m) under that reaction
         (:func:`hertz_contact`, the ball's and the cavity's elastic constants).
@@ -204,7 +205,8 @@ def hertz_contact(normal_force, ball_radius, cavity_radius, ball=ELASTIC["steel"
     """The contact stress of a ball of radius r pressed into a spherical seat of radius R.
 
     Hertz's solution for two spheres, the seat concave: 1/R* = 1/r - 1/R. It holds while the
-    contact is small against both radii (a / R* << 1) and the materials stay elastic.
+    contact is small against both radii (a << r, which is stricter than a << R* since
+    R* > r) and the materials stay elastic.
 
     Parameters
     ----------
@@ -307,9 +309,9 @@ def design_chart(mass_ratios, structure_damping=(0.0, 0.01, 0.02), method="minim
     Parameters
     ----------
     mass_ratios : array_like
-        nu, > 0 (a few per cent for towers).
+        nu, > 0 (a few per cent for towers); the chart sorts them.
     structure_damping : array_like
-        zeta_p, in [0, 1).
+        zeta_p, in [0, 1); sorted likewise.
     method : str
         A tuning of :func:`bva_lib.studies.optimal.tune` (default minimax).
     g : float
@@ -321,9 +323,9 @@ def design_chart(mass_ratios, structure_damping=(0.0, 0.01, 0.02), method="minim
     -------
     DesignChart
     """
-    nu = np.atleast_1d(validation.reals("mass_ratios", mass_ratios, low=0.0, low_open=True))
-    zeta = np.atleast_1d(validation.reals("structure_damping", structure_damping, low=0.0,
-                                          high=1.0, high_open=True))  # fmt: skip
+    nu = np.unique(validation.reals("mass_ratios", mass_ratios, low=0.0, low_open=True))
+    zeta = np.unique(validation.reals("structure_damping", structure_damping, low=0.0,
+                                      high=1.0, high_open=True))  # sorted, once each  # fmt: skip
     g = validation.real("g", g, low=0.0, low_open=True, unit="m/s^2")
     n_omega = validation.count("n_omega", n_omega, minimum=11)
     omega = np.linspace(0.5, 1.5, n_omega)
@@ -373,7 +375,9 @@ def chart_setting(chart, params):
 
 
 def _bracket(axis, value, what):
-    if not axis[0] <= value <= axis[-1] or axis.size < 2:
+    if axis.size < 2:
+        raise ValueError(f"the chart has one value of {what} only; it needs two to be read")
+    if not axis[0] <= value <= axis[-1]:
         raise ValueError(f"{what} {value:.4g} is outside the chart's {axis[0]:.4g} to "
                          f"{axis[-1]:.4g}")  # fmt: skip
     return int(min(np.searchsorted(axis, value, side="right") - 1, axis.size - 2))

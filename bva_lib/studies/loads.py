@@ -564,7 +564,7 @@ def peak_factor(rate, duration, absolute=True):
     rate : float
         nu, 1/s (> 0).
     duration : float
-        T, s (> 0, with nu T > 1).
+        T, s (nu T >= 5: the formula is asymptotic in many crossings).
     absolute : bool
         The largest absolute value (default), or the largest value of one sign.
 
@@ -573,7 +573,7 @@ def peak_factor(rate, duration, absolute=True):
     float
     """
     rate = validation.real("rate", rate, low=0.0, low_open=True, unit="1/s")
-    duration = validation.real("duration", duration, low=1.0 / rate, low_open=True, unit="s")
+    duration = validation.real("duration", duration, low=5.0 / rate, unit="s")
     count = (2.0 if absolute else 1.0) * rate * duration
     root = math.sqrt(2 * math.log(count))
     return root + 0.5772 / root

@@ -11,9 +11,12 @@ which falls like one over the square root of their number.
 
 What the linear model's mean square must be: with the frequencies ``omega_k`` and step
 ``d_omega`` of the spectral representation, ``sum abs(H(omega_k))^2 S(omega_k) d_omega``
-exactly (:func:`discrete_variances`, an expectation over the random phases), which is
-the midpoint rule of the spectral integral of :mod:`bva_lib.studies.loads` up to the
-cutoff.
+(:func:`discrete_variances`, the expectation over the random phases of the steady
+response to the sum of cosines), which is the midpoint rule of the spectral integral of
+:mod:`bva_lib.studies.loads` up to the cutoff. The simulated input is the sum sampled
+and linear between samples, whose variance is smaller by a fraction of a per cent of
+the highest frequencies' share (0.01 to 0.2 % in the tests' cases), far below the
+statistical error.
 """
 
 import math
@@ -37,6 +40,7 @@ from .records import (
     Record,
     check_seed,
     linear_response_to,
+    representation_frequencies,
     response_to,
     spectral_sample,
 )
@@ -91,8 +95,7 @@ def discrete_variances(params, load, *, duration, dt, cutoff=None):
     nyquist = math.pi / dt
     cutoff = nyquist if cutoff is None else validation.real(
         "cutoff", cutoff, low=0.0, high=nyquist, low_open=True, unit="rad/s")  # fmt: skip
-    d_omega = math.pi / duration
-    omega = (np.arange(max(1, int(cutoff / d_omega))) + 0.5) * d_omega
+    omega, d_omega = representation_frequencies(int(round(duration / dt)), dt, cutoff)
     weights = np.asarray(density(omega)) * d_omega
     transfer = (base_transfer if kind == GROUND else force_transfer)(params, omega)
     return {name: float(np.sum(np.abs(h) ** 2 * weights)) for name, h in transfer.items()}
@@ -166,8 +169,19 @@ class MonteCarlo:
 
 def warm_up_time(params):
     """Seven times the slowest decay time ``1 / (zeta omega)`` of the linearised system's
-    modes, s: when the start from rest has fallen below 1e-3 of its size."""
-    return 7.0 / min(mode.damping_ratio * mode.frequency for mode in modal_damping(params))
+    modes, s: when the start from rest has fallen below 1e-3 of its size.
+
+    Raises
+    ------
+    ValueError
+        For a system with an undamped mode, which never forgets its start.
+    """
+    rates = [mode.damping_ratio * mode.frequency for mode in modal_damping(params)]
+    slowest = min(rates) if rates else 0.0
+    if not slowest > 1e-12:
+        raise ValueError("warm_up: the linearised system has an undamped mode, so a start from "
+                         "rest never dies out; give n_x > 0 and n_eta > 0")  # fmt: skip
+    return 7.0 / slowest
 
 
 def _seeds(seed, count):
@@ -245,8 +259,9 @@ def monte_carlo(params, load, *, realisations, duration, seed, dt=None, warm_up=
         dt = min(0.05, 2 * math.pi / params.omega0 / 40)
     if warm_up is None:
         warm_up = warm_up_time(params)
-    warm_up = validation.real("warm_up", warm_up, low=0.0, high=duration, high_open=True,
-                              unit="s")  # fmt: skip
+    dt = validation.real("dt", dt, low=0.0, high=duration / 20, low_open=True, unit="s")
+    kept = round(duration / dt) * dt - 10 * dt  # at least ten samples after the warm-up
+    warm_up = validation.real("warm_up", warm_up, low=0.0, high=kept, unit="s")
     rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
     seeds = _seeds(seed, realisations)
     tasks = [(params, load, duration, s, dt, cutoff, warm_up, model, rtol) for s in seeds]

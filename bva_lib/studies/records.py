@@ -41,6 +41,7 @@ __all__ = [
     "response_to",
     "linear_response_to",
     "spectral_sample",
+    "representation_frequencies",
     "check_seed",
 ]
 
@@ -122,6 +123,8 @@ class Record:
     def scaled(self, peak):
         """The same record scaled to the largest ``|sample|`` ``peak`` (m/s^2, > 0)."""
         peak = validation.real("peak", peak, low=0.0, low_open=True, unit="m/s^2")
+        if self.peak == 0:
+            raise ValueError(f"{self.name}: a record of zeros cannot be scaled to a peak")
         return dataclasses.replace(self, acceleration=self.acceleration * (peak / self.peak))
 
     def at(self, t):
@@ -280,8 +283,8 @@ def response_to(params, record, *, tail=None, y0=(0.0, 0.0, 0.0, 0.0), rtol=1e-1
     if abs(y0[2]) >= math.pi / 2:
         raise ValueError(f"y0: eta must satisfy |eta| < pi/2 rad, got {y0[2]!r}")
     rtol = validation.real("rtol", rtol, low=0.0, low_open=True)
-    if atol is None:
-        atol = 1e-3 * rtol * record.peak / params.omega0**2
+    if atol is None:  # a record of zeros: the scale of a unit record
+        atol = 1e-3 * rtol * (record.peak or 1.0) / params.omega0**2
     atol = validation.real("atol", atol, low=0.0, low_open=True)
     still = dataclasses.replace(params, f0=0.0)
     t = _times(record, tail, params)
@@ -353,15 +356,24 @@ def check_seed(seed):
     return int(seed)
 
 
+def representation_frequencies(steps, dt, cutoff):
+    """The frequencies ``(k - 1/2) d_omega`` of the spectral representation of ``steps``
+    samples at ``dt`` up to ``cutoff`` (rad/s), and ``d_omega = pi / (steps dt)``."""
+    d_omega = math.pi / (steps * dt)
+    count = max(1, int(cutoff / d_omega))
+    return (np.arange(count) + 0.5) * d_omega, d_omega
+
+
 def spectral_sample(density, *, duration, seed, dt, cutoff=None):
     """A seeded sample of a stationary process with the one-sided spectrum ``density``.
 
-    ``a(t) = sum_k sqrt(2 S(omega_k) d_omega) cos(omega_k t + phi_k)`` with frequencies
-    ``omega_k = (k - 1/2) d_omega`` up to the cutoff, ``d_omega = pi / duration`` (the sum
+    ``a(t) = sum_k sqrt(2 S(omega_k) d_omega) cos(omega_k t + phi_k)`` at the times
+    ``t_j = j dt`` of the N = round(duration / dt) samples, with frequencies
+    ``omega_k = (k - 1/2) d_omega`` up to the cutoff, ``d_omega = pi / (N dt)`` (the sum
     does not repeat within the record) and phases uniform on [0, 2 pi) drawn by
     ``numpy.random.default_rng`` from ``seed``. Its variance is ``sum S(omega_k)
     d_omega``, the midpoint rule of the spectrum's integral up to the cutoff. The same
-    arguments give the same samples, bit for bit.
+    arguments give the same samples, bit for bit (with the same NumPy).
 
     Parameters
     ----------
@@ -388,13 +400,15 @@ def spectral_sample(density, *, duration, seed, dt, cutoff=None):
     nyquist = math.pi / dt
     cutoff = nyquist if cutoff is None else validation.real(
         "cutoff", cutoff, low=0.0, high=nyquist, low_open=True, unit="rad/s")  # fmt: skip
-    d_omega = math.pi / duration
-    count = max(1, int(cutoff / d_omega))
-    omega = (np.arange(count) + 0.5) * d_omega
-    amplitude = np.sqrt(2 * np.asarray(density(omega), dtype=float) * d_omega)
-    phase = np.random.default_rng(seed).uniform(0.0, 2 * math.pi, count)
     steps = int(round(duration / dt))
-    # the sum at t_j = j dt by one FFT: omega_k t_j = 2 pi k j dt / (2 duration) + d_omega t_j / 2
+    omega, d_omega = representation_frequencies(steps, dt, cutoff)
+    values = np.asarray(density(omega), dtype=float)
+    if not np.all(np.isfinite(values) & (values >= 0)):
+        raise ValueError("density must give finite values >= 0 at every frequency")
+    amplitude = np.sqrt(2 * values * d_omega)
+    phase = np.random.default_rng(seed).uniform(0.0, 2 * math.pi, omega.size)
+    count = omega.size
+    # the sum at t_j = j dt by one FFT: omega_k t_j = 2 pi k j / (2 N) + d_omega t_j / 2
     size = max(2 * steps, count)
     total = np.fft.ifft(amplitude * np.exp(1j * phase), n=size)[:steps] * size
     j = np.arange(steps)

@@ -94,10 +94,11 @@ def parameters(params, omega, *, slip=0.0, mu_s=0.0, mode=0.0, record=None):
         return constants
     kind, t0, dt, samples = record
     samples = np.asarray(samples, dtype=float).ravel()
-    if kind not in (GROUND, FORCE) or not (dt > 0 and len(samples) >= 2):
-        raise ValueError(f"record: needs the kind GROUND or FORCE, a step dt > 0 s and at "
-                         f"least two samples, got {kind!r}, dt = {dt!r} and "
-                         f"{len(samples)} samples")  # fmt: skip
+    finite = math.isfinite(t0) and math.isfinite(dt) and bool(np.all(np.isfinite(samples)))
+    if kind not in (GROUND, FORCE) or not (finite and dt > 0 and len(samples) >= 2):
+        raise ValueError(f"record: needs the kind GROUND or FORCE, a finite start, a step "
+                         f"dt > 0 s and at least two finite samples, got {kind!r}, t0 = "
+                         f"{t0!r}, dt = {dt!r} and {len(samples)} samples")  # fmt: skip
     return np.concatenate([constants, [kind, float(t0), float(dt)], samples])
 
 
