@@ -80,7 +80,9 @@ def recorded_motion(name="Imperial_Valley"):
     dt = float(f"{np.mean(steps):.12g}")  # the file's step, without the sum's rounding
     if not np.allclose(steps, dt, rtol=1e-6, atol=1e-9) or abs(t[0]) > 1e-9:
         raise ValueError(f"{path}: the samples are not at equal steps from t = 0")
-    source = "; ".join(header[1:4]) + "; from the data files of gmspy (GPL-3.0)"
+    fields = [line.split(":", 1)[-1].strip() for line in header[1:4]]  # source, station, band
+    source = (f"recorded at {fields[1]}, filtered to {fields[2]} ({fields[0]}; from the data "
+              "files of gmspy, GPL-3.0)")  # fmt: skip
     return Record(a * STANDARD_GRAVITY, dt, GROUND, name=header[0].rstrip("."), source=source)
 
 
