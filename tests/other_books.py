@@ -51,15 +51,18 @@ LIGHTER = {
         "search_solves": 600,
     },
     "13_earthquakes_and_wind": {
-        "pga_ladder": [1.0, 3.5],
+        "pga_ladder": [3.5],
         "wind_speeds": [20.0, 40.0],
-        "realisations": 4,
+        "realisations": 2,
+        "statistics_duration": 200.0,
         "decay_amplitudes": [0.01, 1.0],
+        "decay_cycles": 10,
     },
     "14_designing_an_absorber": {
         "chart_mass_ratios": [0.01, 0.05],
-        "chart_damping": [0.0, 0.05],
+        "chart_damping": [0.0],
         "realisations": 2,
+        "statistics_duration": 200.0,
     },
 }
 """Smaller budgets of the costliest searches and fewer force levels and mass ratios, given

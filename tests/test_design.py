@@ -107,20 +107,26 @@ def test_chart_holds_for_structures_of_any_frequency(omega0, g, f0):
 
 
 def test_chart_setting_reads_the_tuning_off_the_chart():
-    chart = design.design_chart([0.03, 0.05, 0.08], [0.01, 0.02292])
+    # Ioi and Ikeda's closed form: a tuning for a damped structure that costs no search
+    zeta_p = equivalent_tmd(PAPER).primary_damping
+    chart = design.design_chart([0.03, 0.05, 0.08], [0.01, zeta_p, 0.03], method="ioi_ikeda")
     rbar, n_eta = design.chart_setting(chart, PAPER)  # at a grid point: the tuning itself
-    tuned = tune(PAPER, "minimax")
-    assert rbar == pytest.approx(tuned.rbar, rel=1e-4) and n_eta == pytest.approx(
-        tuned.n_eta, rel=1e-3)  # fmt: skip
+    tuned = tune(PAPER, "ioi_ikeda")
+    assert rbar == pytest.approx(tuned.rbar, rel=1e-12)
+    assert n_eta == pytest.approx(tuned.n_eta, rel=1e-12)
+    between = design.chart_setting(chart, dataclasses.replace(PAPER, nu=0.04))
+    direct = tune(dataclasses.replace(PAPER, nu=0.04), "ioi_ikeda")
+    assert between[0] == pytest.approx(direct.rbar, rel=1e-3)  # interpolated in nu
+    assert between[1] == pytest.approx(direct.n_eta, rel=3e-2)
     with pytest.raises(ValueError, match="the mass ratio 0.2 is outside the chart"):
         design.chart_setting(chart, dataclasses.replace(PAPER, nu=0.2))
 
 
 def test_chart_axes_are_sorted_and_a_single_value_cannot_be_read():
-    shuffled = design.design_chart([0.08, 0.03, 0.05, 0.03], [0.02, 0.0])
+    shuffled = design.design_chart([0.08, 0.03, 0.05, 0.03], [0.02, 0.0], method="den_hartog")
     assert list(shuffled.mass_ratio) == [0.03, 0.05, 0.08]
     assert list(shuffled.structure_damping) == [0.0, 0.02]
-    single = design.design_chart([0.05], [0.0, 0.05])
+    single = design.design_chart([0.05], [0.0, 0.05], method="den_hartog")
     with pytest.raises(ValueError, match="one value of the mass ratio only"):
         design.chart_setting(single, PAPER)
 

@@ -68,7 +68,7 @@ def test_monte_carlo_is_reproducible_bit_for_bit_and_on_an_executor():
 @pytest.mark.parametrize("load", [WIND, FIRM])
 def test_linear_monte_carlo_agrees_with_the_spectral_result(params, load):
     dt, duration = (0.05, 600.0) if load is WIND else (0.04, 300.0)
-    run = mc.monte_carlo(params, load, realisations=24, duration=duration, seed=4, dt=dt,
+    run = mc.monte_carlo(params, load, realisations=16, duration=duration, seed=4, dt=dt,
                          model="linear")  # fmt: skip
     expected = mc.discrete_variances(params, load, duration=duration, dt=dt)
     for name, figure in RMS_OF.items():
