@@ -90,14 +90,13 @@ def test_chart_holds_for_structures_of_any_frequency(omega0, g, f0):
     """The chart's numbers, tuned on a structure of unit frequency, are those of another
     structure with the same mass ratio and damping ratio, tuned on its own."""
     chart = design.design_chart([0.04], [0.015], n_omega=4001)
-    share = 1 + 2 * 0.04 / 7
-    n_x = 0.015 * share * omega0 / math.sqrt(share)  # zeta_p = 0.015
+    n_x = 0.015 * omega0  # the damping ratio n_x / omega0 = 0.015
     structure = system_from({"omega0": omega0, "nu": 0.04, "n_x": n_x, "f0": f0, "g": g})
     tuned = tune(structure, "minimax")
     structure = dataclasses.replace(structure, rbar=tuned.rbar, n_eta=tuned.n_eta)
     tmd = equivalent_tmd(structure)
     static = f0 / omega0**2
-    assert tmd.primary_damping == pytest.approx(0.015, rel=1e-12)
+    assert tmd.primary_damping == pytest.approx(0.015 / math.sqrt(1 + 2 * 0.04 / 7), rel=1e-12)
     assert tmd.frequency_ratio == pytest.approx(chart.frequency_ratio[0, 0], rel=1e-6)
     assert tmd.absorber_damping == pytest.approx(chart.absorber_damping[0, 0], rel=1e-5)
     assert tuned.peak / static == pytest.approx(chart.amplification[0, 0], rel=1e-6)
@@ -108,8 +107,8 @@ def test_chart_holds_for_structures_of_any_frequency(omega0, g, f0):
 
 def test_chart_setting_reads_the_tuning_off_the_chart():
     # Ioi and Ikeda's closed form: a tuning for a damped structure that costs no search
-    zeta_p = equivalent_tmd(PAPER).primary_damping
-    chart = design.design_chart([0.03, 0.05, 0.08], [0.01, zeta_p, 0.03], method="ioi_ikeda")
+    zeta = PAPER.n_x / PAPER.omega0
+    chart = design.design_chart([0.03, 0.05, 0.08], [0.01, zeta, 0.03], method="ioi_ikeda")
     rbar, n_eta = design.chart_setting(chart, PAPER)  # at a grid point: the tuning itself
     tuned = tune(PAPER, "ioi_ikeda")
     assert rbar == pytest.approx(tuned.rbar, rel=1e-12)
@@ -118,6 +117,8 @@ def test_chart_setting_reads_the_tuning_off_the_chart():
     direct = tune(dataclasses.replace(PAPER, nu=0.04), "ioi_ikeda")
     assert between[0] == pytest.approx(direct.rbar, rel=1e-3)  # interpolated in nu
     assert between[1] == pytest.approx(direct.n_eta, rel=3e-2)
+    rounded = design.design_chart([0.03, 0.05], [0.0, zeta * (1 - 1e-12)], method="ioi_ikeda")
+    design.chart_setting(rounded, PAPER)  # an end rounded below the structure's: read there
     with pytest.raises(ValueError, match="the mass ratio 0.2 is outside the chart"):
         design.chart_setting(chart, dataclasses.replace(PAPER, nu=0.2))
 

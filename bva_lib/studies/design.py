@@ -9,7 +9,7 @@ lining must provide and whether the ball stays in contact.
 :func:`design_chart` gives the linear optimum in the dimensionless terms of the
 equivalent tuned mass damper (:func:`bva_lib.studies.optimal.equivalent_tmd`): the
 frequency ratio and the absorber's damping ratio against the effective mass ratio, for a
-few damping ratios of the structure, with the amplification and the ball's travel per
+few damping ratios n_x / omega0 of the structure, with the amplification and the ball's travel per
 static deflection. They hold for any tower, since the linear model depends on these
 numbers alone. :func:`hertz_contact` gives the contact stress between ball and cavity
 (Hertz's formulas for a sphere in a spherical seat).
@@ -255,8 +255,8 @@ class DesignChart:
         mu = (5 nu / 7) / (1 + 2 nu / 7), the equivalent damper's (the ball's spin moves 2/7
         of its mass onto the structure).
     structure_damping : ndarray
-        zeta_p, the structure's damping ratio in the equivalent damper's terms
-        (n_x / ((1 + 2 nu / 7) omega_p)).
+        zeta = n_x / omega0, the structure's own damping ratio without the ball (in the
+        equivalent damper's terms zeta / sqrt(1 + 2 nu / 7)).
     frequency_ratio : ndarray
         f = omega_abs / omega_p, the ball's frequency over the equivalent primary's.
     absorber_damping : ndarray
@@ -286,14 +286,11 @@ class DesignChart:
     method: str
 
 
-def _chart_system(nu, zeta_p, g):
+def _chart_system(nu, zeta, g):
     """A system of unit frequency and unit static deflection with the structure's damping
-    ratio ``zeta_p`` in the equivalent damper's terms."""
-    share = 1 + 2 * nu / 7
-    omega_p = 1.0 / math.sqrt(share)
-    n_x = zeta_p * share * omega_p
+    ratio ``zeta`` = n_x / omega0."""
     rbar = g / (1.4 * 1.0)  # any setting: the tuning replaces it
-    return Params(omega0=1.0, nu=nu, n_x=n_x, f0=1.0, rbar=rbar, n_eta=0.1, g=g)
+    return Params(omega0=1.0, nu=nu, n_x=zeta, f0=1.0, rbar=rbar, n_eta=0.1, g=g)
 
 
 def design_chart(mass_ratios, structure_damping=(0.0, 0.01, 0.02), method="minimax",
@@ -311,7 +308,7 @@ def design_chart(mass_ratios, structure_damping=(0.0, 0.01, 0.02), method="minim
     mass_ratios : array_like
         nu, > 0 (a few per cent for towers); the chart sorts them.
     structure_damping : array_like
-        zeta_p, in [0, 1); sorted likewise.
+        zeta = n_x / omega0, in [0, 1); sorted likewise.
     method : str
         A tuning of :func:`bva_lib.studies.optimal.tune` (default minimax).
     g : float
@@ -351,7 +348,8 @@ def design_chart(mass_ratios, structure_damping=(0.0, 0.01, 0.02), method="minim
 
 def chart_setting(chart, params):
     """Read a structure's absorber off a chart: (rbar, n_eta) from the chart's frequency and
-    damping ratios at the structure's mass ratio and damping (interpolated linearly).
+    damping ratios at the structure's mass ratio and damping ratio n_x / omega0
+    (interpolated linearly).
 
     Parameters
     ----------
@@ -364,20 +362,23 @@ def chart_setting(chart, params):
     (float, float)
         rbar (m) and n_eta (1/s).
     """
-    tmd = equivalent_tmd(params)
-    k = _bracket(chart.structure_damping, tmd.primary_damping, "the structure's damping")
+    own = params.n_x / params.omega0
+    k = _bracket(chart.structure_damping, own, "the structure's damping ratio")
     j = _bracket(chart.mass_ratio, params.nu, "the mass ratio")
-    f = _bilinear(chart.frequency_ratio, chart.structure_damping, chart.mass_ratio, k, j,
-                  tmd.primary_damping, params.nu)  # fmt: skip
-    za = _bilinear(chart.absorber_damping, chart.structure_damping, chart.mass_ratio, k, j,
-                   tmd.primary_damping, params.nu)  # fmt: skip
+    zeta = float(np.clip(own, chart.structure_damping[0], chart.structure_damping[-1]))
+    nu = float(np.clip(params.nu, chart.mass_ratio[0], chart.mass_ratio[-1]))
+    f = _bilinear(chart.frequency_ratio, chart.structure_damping, chart.mass_ratio, k, j, zeta,
+                  nu)  # fmt: skip
+    za = _bilinear(chart.absorber_damping, chart.structure_damping, chart.mass_ratio, k, j, zeta,
+                   nu)  # fmt: skip
     return from_tmd(params, f, za)
 
 
 def _bracket(axis, value, what):
     if axis.size < 2:
         raise ValueError(f"the chart has one value of {what} only; it needs two to be read")
-    if not axis[0] <= value <= axis[-1]:
+    slack = 1e-9 * max(abs(axis[0]), abs(axis[-1]))  # an end given as the value, rounded
+    if not axis[0] - slack <= value <= axis[-1] + slack:
         raise ValueError(f"{what} {value:.4g} is outside the chart's {axis[0]:.4g} to "
                          f"{axis[-1]:.4g}")  # fmt: skip
     return int(min(np.searchsorted(axis, value, side="right") - 1, axis.size - 2))
