@@ -153,7 +153,7 @@ def test_hertz_contact_against_its_approach_written_another_way():
     modulus, radius = e / (2 * (1 - v**2)), 0.67 * 5.2 / (5.2 - 0.67)
     assert c.approach == pytest.approx((9 * 1e10 / (16 * radius * modulus**2)) ** (1 / 3))
     assert p0 == pytest.approx((6 * 1e5 * modulus**2 / (math.pi**3 * radius**2)) ** (1 / 3))
-    assert a == pytest.approx(math.sqrt(c.approach * radius), rel=1e-12)
+    assert a == pytest.approx((3 * 1e5 * radius / (4 * modulus)) ** (1 / 3), rel=1e-12)
     # Hertz's load-approach law, N = 4/3 E* sqrt(R*) delta^(3/2)
     law = 4 / 3 * c.effective_modulus * math.sqrt(c.effective_radius) * c.approach**1.5
     assert law == pytest.approx(1.0e5, rel=1e-12)

@@ -324,8 +324,11 @@ def test_load_cases_refuse_bad_input_and_keep_the_records_own_pga():
     from bva_lib.studies import load_case
 
     case = load_case.earthquake_case(PAPER, "Imperial_Valley")
-    assert f"PGA {eq.recorded_motion('Imperial_Valley').peak:.4g}" in case.load
-    assert case.reduction == case.acceleration_bare / case.acceleration > 1
+    motion = eq.recorded_motion("Imperial_Valley")
+    assert f"PGA {motion.peak:.4g}" in case.load
+    bare = records.linear_response_to(dataclasses.replace(PAPER, nu=0.0), motion)
+    assert case.acceleration_bare == pytest.approx(np.max(np.abs(bare.absolute_acceleration)))
+    assert case.reduction > 1
     with pytest.raises(ValueError, match="wind must be a DavenportWind"):
         load_case.wind_case(PAPER, 30.0)
     with pytest.raises(ValueError, match="pga"):

@@ -26,6 +26,7 @@ from ..system.params import G, Params, quantity
 from .linear import bare_peak, linear_response
 from .optimal import equivalent_tmd, from_tmd, tune
 from .response import frequency_response
+from .steady import steady_state
 
 __all__ = ["AbsorberDesign", "size_absorber", "DENSITIES", "DENSITY_UNIT", "ELASTIC",
            "ContactStress", "hertz_contact", "DesignChart", "design_chart",
@@ -139,9 +140,7 @@ def size_absorber(params, carrier_mass, density=DENSITIES["steel"], band=None, n
     in_contact = bool(response.valid.all())
     angle = float(np.nanmax(response.eta_amplitude))
     normal_max = pressure = contact_radius = math.nan
-    if in_contact:
-        from .steady import steady_state  # the time-domain period of the largest swing
-
+    if in_contact:  # the time-domain period of the largest swing
         swing = steady_state(params, float(omega[int(np.nanargmax(response.eta_amplitude))]))
         if swing.status == "converged":
             normal_max = float(np.max(swing.normal))

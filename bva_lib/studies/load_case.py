@@ -12,10 +12,9 @@ import math
 from dataclasses import dataclass
 
 from ..system import validation
-from .earthquake import recorded_motion
+from .earthquake import intensity_ladder, recorded_motion
 from .loads import DavenportWind, wind_variances
 from .monte_carlo import monte_carlo, warm_up_time
-from .records import linear_response_to, response_to
 
 __all__ = ["LoadCase", "wind_case", "earthquake_case"]
 
@@ -125,13 +124,12 @@ def earthquake_case(params, record="Imperial_Valley", pga=None):
     """
     motion = recorded_motion(record)
     if pga is not None:
-        motion = motion.scaled(validation.real("pga", pga, low=0.0, low_open=True,
-                                               unit="m/s^2"))  # fmt: skip
-    run = response_to(params, motion)
-    bare = linear_response_to(dataclasses.replace(params, nu=0.0), motion).peaks
+        pga = validation.real("pga", pga, low=0.0, low_open=True, unit="m/s^2")
+    (row,) = intensity_ladder(params, motion, [motion.peak if pga is None else pga])
+    run, bare = row["nonlinear"], row["bare"]
     peaks = run.peaks
     return LoadCase(
-        load=f"{motion.name}, PGA {motion.peak:.4g} m/s^2", statistic="peak",
+        load=f"{motion.name}, PGA {row['pga']:.4g} m/s^2", statistic="peak",
         x=peaks.x_peak, x_bare=bare.x_peak, acceleration=peaks.acceleration_peak,
         acceleration_bare=bare.acceleration_peak, eta_max=peaks.eta_max, mu_max=peaks.mu_max,
         in_domain=run.valid, message=run.message,

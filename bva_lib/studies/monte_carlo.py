@@ -90,12 +90,7 @@ def discrete_variances(params, load, *, duration, dt, cutoff=None):
         ``"x"`` (m^2), ``"eta"`` (rad^2), ``"absolute_acceleration"`` ((m/s^2)^2).
     """
     kind, density = _density(load)
-    duration = validation.real("duration", duration, low=0.0, low_open=True, unit="s")
-    dt = validation.real("dt", dt, low=0.0, high=duration / 2, low_open=True, unit="s")
-    nyquist = math.pi / dt
-    cutoff = nyquist if cutoff is None else validation.real(
-        "cutoff", cutoff, low=0.0, high=nyquist, low_open=True, unit="rad/s")  # fmt: skip
-    omega, d_omega = representation_frequencies(int(round(duration / dt)), dt, cutoff)
+    _, omega, d_omega = representation_frequencies(duration, dt, cutoff)
     weights = np.asarray(density(omega)) * d_omega
     transfer = (base_transfer if kind == GROUND else force_transfer)(params, omega)
     return {name: float(np.sum(np.abs(h) ** 2 * weights)) for name, h in transfer.items()}

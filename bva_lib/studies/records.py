@@ -27,10 +27,9 @@ from scipy.signal import lsim
 
 from ..solvers.integrate import integrate
 from ..system import kernels, validation
-from ..system.contact import required_friction
-from ..system.model import LOAD, accelerations, contact_forces, state_space
+from ..system.model import LOAD, state_space
 from .loads import ground_load
-from .steady import COMPLETED, FAILED, SOLVER_FAILED, domain_events
+from .steady import COMPLETED, FAILED, SOLVER_FAILED, _derived, domain_events
 
 __all__ = [
     "GROUND",
@@ -302,10 +301,8 @@ def response_to(params, record, *, tail=None, y0=(0.0, 0.0, 0.0, 0.0), rtol=1e-1
     value = record.at(t)
     ground = value if record.kind == GROUND else 0.0
     force = value if record.kind == FORCE else 0.0
-    x_dd, eta_dd = accelerations(still, t, y, params.omega0, ground, force)
+    x_dd, _, mu, normal, _ = _derived(still, params.omega0, t, y, ground, force)
     absolute = x_dd + ground
-    normal, _ = contact_forces(still, (y[0], y[2]), (y[1], y[3]), (absolute, eta_dd))
-    mu = np.atleast_1d(required_friction(still, y[2], y[3], eta_dd))
     if status == COMPLETED:
         message = f"{record.name}: inside the model's domain to t = {t[-1]:.6g} s"
     else:
@@ -356,12 +353,36 @@ def check_seed(seed):
     return int(seed)
 
 
-def representation_frequencies(steps, dt, cutoff):
-    """The frequencies ``(k - 1/2) d_omega`` of the spectral representation of ``steps``
-    samples at ``dt`` up to ``cutoff`` (rad/s), and ``d_omega = pi / (steps dt)``."""
+def representation_frequencies(duration, dt, cutoff=None):
+    """The grid of the spectral representation, its arguments checked.
+
+    Parameters
+    ----------
+    duration : float
+        The record's length, s (> 0).
+    dt : float
+        The step, s (> 0, at most duration / 2).
+    cutoff : float, optional
+        The highest frequency, rad/s (default the Nyquist frequency pi / dt).
+
+    Returns
+    -------
+    steps : int
+        The samples, ``round(duration / dt)``.
+    omega : ndarray
+        The frequencies ``(k - 1/2) d_omega`` up to the cutoff, rad/s.
+    d_omega : float
+        ``pi / (steps dt)``, rad/s.
+    """
+    duration = validation.real("duration", duration, low=0.0, low_open=True, unit="s")
+    dt = validation.real("dt", dt, low=0.0, high=duration / 2, low_open=True, unit="s")
+    nyquist = math.pi / dt
+    cutoff = nyquist if cutoff is None else validation.real(
+        "cutoff", cutoff, low=0.0, high=nyquist, low_open=True, unit="rad/s")  # fmt: skip
+    steps = int(round(duration / dt))
     d_omega = math.pi / (steps * dt)
     count = max(1, int(cutoff / d_omega))
-    return (np.arange(count) + 0.5) * d_omega, d_omega
+    return steps, (np.arange(count) + 0.5) * d_omega, d_omega
 
 
 def spectral_sample(density, *, duration, seed, dt, cutoff=None):
@@ -394,14 +415,8 @@ def spectral_sample(density, *, duration, seed, dt, cutoff=None):
     ndarray
         The samples at t = 0, dt, ... (``round(duration / dt)`` of them).
     """
-    duration = validation.real("duration", duration, low=0.0, low_open=True, unit="s")
-    dt = validation.real("dt", dt, low=0.0, high=duration / 2, low_open=True, unit="s")
+    steps, omega, d_omega = representation_frequencies(duration, dt, cutoff)
     seed = check_seed(seed)
-    nyquist = math.pi / dt
-    cutoff = nyquist if cutoff is None else validation.real(
-        "cutoff", cutoff, low=0.0, high=nyquist, low_open=True, unit="rad/s")  # fmt: skip
-    steps = int(round(duration / dt))
-    omega, d_omega = representation_frequencies(steps, dt, cutoff)
     values = np.asarray(density(omega), dtype=float)
     if not np.all(np.isfinite(values) & (values >= 0)):
         raise ValueError("density must give finite values >= 0 at every frequency")

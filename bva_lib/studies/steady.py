@@ -170,10 +170,15 @@ class Simulation:
         return self.status in LEFT_DOMAIN
 
 
-def _derived(params, omega, t, y):
-    """Accelerations, friction needed, normal and tangential reactions along samples."""
-    x_ddot, eta_ddot = accelerations(params, t, y, omega)
-    q, qd, qdd = (y[0], y[2]), (y[1], y[3]), (x_ddot, eta_ddot)
+def _derived(params, omega, t, y, ground=0.0, force=0.0):
+    """Accelerations, friction needed, normal and tangential reactions along samples.
+
+    With a moving ground (``ground``, m/s^2 at the samples) x'' is relative to it and the
+    contact takes the absolute acceleration x'' + a_g; ``force`` is a force per carrier
+    mass besides the harmonic one (:func:`bva_lib.system.model.free_equations`).
+    """
+    x_ddot, eta_ddot = accelerations(params, t, y, omega, ground, force)
+    q, qd, qdd = (y[0], y[2]), (y[1], y[3]), (x_ddot + ground, eta_ddot)
     normal, tangential = contact_forces(params, q, qd, qdd)
     mu = required_friction(params, y[2], y[3], eta_ddot)
     return x_ddot, eta_ddot, np.atleast_1d(mu), normal, tangential
