@@ -19,7 +19,10 @@
   which a build with no executed notebooks of its own starts them;
 - the HTML build of the book from those notebooks, and the built site's size;
 - ``make book PARAMS=examples/tall_tower.yaml`` (the whole book for a lightly damped tall
-  tower), executed and built.
+  tower), executed and built after that ``make book``, as a reader runs it: with an empty
+  cache of results (a new tower's results are in no cache), reusing the chapter that does
+  not depend on the system (chapter 14) from the notebooks just executed; against
+  :data:`PARAMS_BASELINE_S`.
 
 Each measurement is compared with its target (issue "A book that rebuilds in about a
 minute"). The JSON goes to ``_build/bench/bench.json``; a summary is printed.
@@ -52,11 +55,15 @@ REFERENCE_OMEGA = np.linspace(1.1, 1.5, 10)
 TARGETS = {
     "notebooks_wall_s": 120.0,  # all notebooks of a clean `make book`
     "chapter_cpu_s": 20.0,  # no chapter over this
-    "params_rebuild_s": 150.0,  # `make book PARAMS=...`
+    "params_rebuild_s": 60.0,  # `make book PARAMS=...`, quiet
     "explorer_s": 0.3,  # per slider move, every view, every force
     "frequency_response_speedup": 300.0,  # against brute force, at the same agreement
     "site_mb": 15.0,
 }
+
+
+PARAMS_BASELINE_S = 130.0
+"""``make book PARAMS=`` for a tall tower, quiet, as issue 30 measured it, s."""
 
 
 def machine():
@@ -170,11 +177,17 @@ def notebooks_and_site(folder):
             "site_mb": size / 1e6}  # fmt: skip
 
 
-def params_rebuild(folder):
-    """Wall time of ``make book PARAMS=examples/tall_tower.yaml`` (execution and build), s."""
+def params_rebuild(folder, reuse):
+    """Wall time of ``make book PARAMS=examples/tall_tower.yaml`` (execution and build) with
+    an empty cache, reusing the default book's notebooks in ``reuse`` where they are
+    current, s."""
     started = time.perf_counter()
-    build_book.build_for_parameters(ROOT / "examples" / "tall_tower.yaml", target=folder,
-                                    cache=Path(folder) / "cache")  # fmt: skip
+    build_book.build_for_parameters(
+        ROOT / "examples" / "tall_tower.yaml",
+        target=Path(folder) / "params",
+        cache=Path(folder) / "params-cache",
+        reuse=reuse,
+    )
     return time.perf_counter() - started
 
 
@@ -189,12 +202,12 @@ def main(argv=None):
     result["explorer_s"] = explorer_moves()
     with tempfile.TemporaryDirectory() as folder:
         result |= notebooks_and_site(folder)
-    # the order of a later build that has no executed notebooks to go by: the longest first
-    seconds = {name: round(times["wall_s"], 1) for name, times in result["chapters"].items()}
-    build_book.NOTEBOOK_SECONDS.write_text(json.dumps(seconds, indent=1) + "\n")
-    if not args.skip_params:
-        with tempfile.TemporaryDirectory() as folder:
-            result["params_rebuild_s"] = params_rebuild(folder)
+        # the order of a later build with no executed notebooks to go by: the longest first
+        seconds = {name: round(times["wall_s"], 1) for name, times in result["chapters"].items()}
+        build_book.NOTEBOOK_SECONDS.write_text(json.dumps(seconds, indent=1) + "\n")
+        if not args.skip_params:
+            result["params_rebuild_s"] = params_rebuild(folder, Path(folder) / "executed")
+            result["params_rebuild_baseline_s"] = PARAMS_BASELINE_S
     last = reference_seconds()
     reference = (first + last) / 2
     result["reference"] = {
@@ -249,7 +262,10 @@ def main(argv=None):
     print(f"notebooks in all: {result['notebooks_wall_s']:.1f} s; book build "
           f"{result['book_build_s']:.1f} s; site {result['site_mb']:.1f} MB")  # fmt: skip
     if "params_rebuild_s" in result:
-        print(f"PARAMS rebuild (tall tower): {result['params_rebuild_s']:.1f} s")
+        print(
+            f"PARAMS rebuild (tall tower): {result['params_rebuild_s']:.1f} s, against "
+            f"{PARAMS_BASELINE_S:.0f} s before (issue 30)"
+        )
     for name, verdict in result["targets"].items():
         print(
             f"target {name} <= or >= {verdict['target']}: {'met' if verdict['met'] else 'NOT met'}"

@@ -31,6 +31,7 @@ to the system, so they follow it by themselves.
 
 import argparse
 import functools
+import hashlib
 import importlib.util
 import json
 import math
@@ -83,17 +84,44 @@ def _cpu_seconds():
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
-def _finish_executed(path, cpu_seconds=None):
+def fingerprint(notebook, parameters=None):
+    """What an executed notebook's outputs depend on, as a hash (hex): the source notebook,
+    its papermill parameters, the library (:func:`bva_lib.cache.library_hash`, which holds
+    the versions of Python, NumPy and SciPy) and the example files a chapter reads."""
+    from bva_lib.cache import library_hash
+
+    digest = hashlib.sha256(Path(notebook).read_bytes())
+    digest.update(json.dumps(parameters or {}, sort_keys=True).encode())
+    digest.update(library_hash().encode())
+    for path in sorted((ROOT / "examples").rglob("*")):
+        if path.is_file():
+            digest.update(str(path.relative_to(ROOT)).encode() + path.read_bytes())
+    return digest.hexdigest()
+
+
+def _fingerprint_of(executed):
+    """The :func:`fingerprint` an executed notebook was made with, or None."""
+    try:
+        return json.loads(Path(executed).read_text())["metadata"]["bva"]["fingerprint"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _finish_executed(path, cpu_seconds=None, made_from=None):
     """Finish an executed notebook for the book, in place.
 
     Collapses papermill's injected-parameters cell (tag ``hide-cell``), stores every
     figure with a palette (:func:`compact_figure`), and records ``cpu_seconds``, the
     processor time of the execution (kernel included), in the notebook's metadata as
-    ``bva.cpu_s`` (for ``make bench``).
+    ``bva.cpu_s`` (for ``make bench``), and ``made_from``, the notebook's
+    :func:`fingerprint`, as ``bva.fingerprint`` (a later build reuses the notebook only
+    when its fingerprint is the same).
     """
     notebook = json.loads(path.read_text())
     if cpu_seconds is not None:
         notebook["metadata"].setdefault("bva", {})["cpu_s"] = round(cpu_seconds, 2)
+    if made_from is not None:
+        notebook["metadata"].setdefault("bva", {})["fingerprint"] = made_from
     for cell in notebook["cells"]:
         tags = cell.setdefault("metadata", {}).setdefault("tags", [])
         if "injected-parameters" in tags and "hide-cell" not in tags:
@@ -190,38 +218,49 @@ def _execute_one(notebook, target, parameters, timeout, sockets=None):
     finally:
         if own:
             shutil.rmtree(sockets, ignore_errors=True)
-    _finish_executed(Path(target), cpu_seconds=_cpu_seconds() - cpu_before)
-
-
-FAILED_EXIT = 3  # the exit status of ``--execute-one`` when the notebook raised
-
-
-def _start_one(notebook, target, parameters, timeout):
-    """Start ``_execute_one`` in a process of its own (``--execute-one``); returns the Popen."""
-    sockets = tempfile.mkdtemp(prefix="bva-kernel-")  # removed by _output_of, even if killed
-    job = json.dumps({"notebook": str(notebook), "target": str(target),
-                      "parameters": parameters or {}, "timeout": timeout,
-                      "sockets": sockets})  # fmt: skip
-    out, err = tempfile.TemporaryFile("w+"), tempfile.TemporaryFile("w+")  # a pipe could fill
-    process = subprocess.Popen(
-        [sys.executable, str(Path(__file__).resolve()), "--execute-one", job],
-        stdout=out,
-        stderr=err,
-        cwd=ROOT,
+    _finish_executed(
+        Path(target),
+        cpu_seconds=_cpu_seconds() - cpu_before,
+        made_from=fingerprint(notebook, parameters),
     )
-    process.output_files, process.sockets = (out, err), sockets
-    return process
 
 
-def _output_of(process):
-    """What a finished ``_start_one`` process wrote: (stdout, stderr)."""
-    texts = []
-    for stream in process.output_files:
-        stream.seek(0)
-        texts.append(stream.read())
-        stream.close()
-    shutil.rmtree(process.sockets, ignore_errors=True)
-    return texts
+def _start_worker():
+    """A process that executes notebooks one after another (``--worker``): it imports
+    papermill once, reads one job (JSON) a line from its stdin and answers each with a line
+    on its stdout. Its stderr goes to a file (a pipe could fill); its kernels' sockets to a
+    folder of its own."""
+    errors = tempfile.TemporaryFile("w+")
+    sockets = tempfile.mkdtemp(prefix="bva-kernel-")  # removed by the parent, even if killed
+    worker = subprocess.Popen(
+        [sys.executable, str(Path(__file__).resolve()), "--worker"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=errors,
+        cwd=ROOT,
+        text=True,
+    )
+    worker.errors, worker.sockets = errors, sockets
+    return worker
+
+
+def _worker_main():
+    """``--worker``: execute the notebooks sent on stdin; answer ``{"failed": message}`` or
+    ``{"failed": null}`` for each, on the stdout this process had (anything else written to
+    stdout goes to stderr)."""
+    answers = os.fdopen(os.dup(1), "w")
+    os.dup2(2, 1)
+    for line in sys.stdin:
+        job = json.loads(line)
+        try:
+            _execute_one(Path(job["notebook"]), Path(job["target"]), job["parameters"],
+                         job["timeout"], job["sockets"])  # fmt: skip
+            failed = None
+        except NotebookFailed as error:
+            failed = str(error)
+        answers.write(json.dumps({"failed": failed}) + "\n")
+        answers.flush()
+    return 0
 
 
 NOTEBOOK_SECONDS = ROOT / "benchmarks" / "notebook_seconds.json"
@@ -244,7 +283,7 @@ def _previous_seconds(out_dir, notebook):
 
 
 def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIMEOUT, quiet=False,
-                      jobs=None, cache=CACHE):  # fmt: skip
+                      jobs=None, cache=CACHE, reuse=None):  # fmt: skip
     """Execute notebooks with papermill into ``out_dir``, all or nothing.
 
     Parameters
@@ -269,6 +308,10 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
         Folder of the build's cache (:mod:`bva_lib.cache`), shared by the notebooks so
         that no result is computed twice; its keys hold the library's code, so a result
         of an older library is never read.
+    reuse : path, optional
+        A folder of executed notebooks (the default book's ``book/executed``): a notebook
+        whose :func:`fingerprint` there is the one this run would make (the same source,
+        parameters, library and example files) is copied instead of executed.
 
     Raises
     ------
@@ -289,6 +332,7 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
     os.environ[HEADLESS] = "1"  # the kernels inherit it: no progress bar in a built page
     os.environ[CACHE_VARIABLE] = str(cache)
     try:
+        notebooks = [nb for nb in notebooks if not _reused(nb, given(nb), reuse, staging, quiet)]
         if jobs == 1 or len(notebooks) == 1:
             for notebook in notebooks:
                 started = time.perf_counter()
@@ -311,44 +355,62 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
     return sorted(out_dir.glob("*.ipynb"))
 
 
+def _reused(notebook, parameters, reuse, staging, quiet):
+    """Copy ``notebook`` executed from ``reuse`` into ``staging`` if it was executed there from
+    the same source, parameters, library and example files; True if it was."""
+    if reuse is None or not (Path(reuse) / notebook.name).exists():
+        return False
+    if _fingerprint_of(Path(reuse) / notebook.name) != fingerprint(notebook, parameters):
+        return False
+    shutil.copy(Path(reuse) / notebook.name, staging / notebook.name)
+    if not quiet:
+        print(f"reused {notebook.name} (unchanged since {Path(reuse).name}/)", flush=True)
+    return True
+
+
 def _execute_parallel(notebooks, staging, given, timeout, quiet, jobs, previous):
-    """Run ``jobs`` notebooks at a time (``--execute-one`` processes), the longest first."""
+    """Run the notebooks on ``jobs`` workers (:func:`_start_worker`), the longest first."""
+    import selectors
+
     waiting = sorted(notebooks, key=lambda nb: -_previous_seconds(previous, nb))
-    running = {}  # Popen -> (notebook, start time)
+    workers = [_start_worker() for _ in range(min(jobs, len(waiting)))]
+    busy = {}  # worker -> (notebook, start time)
+    ready = selectors.DefaultSelector()
     try:
-        while waiting or running:
-            while waiting and len(running) < jobs:
-                notebook = waiting.pop(0)
-                process = _start_one(notebook, staging / notebook.name, given(notebook), timeout)
-                running[process] = (notebook, time.perf_counter())
-            time.sleep(0.1)
-            for process in [p for p in running if p.poll() is not None]:
-                notebook, started = running.pop(process)
-                out, err = _output_of(process)
-                if process.returncode == FAILED_EXIT:
-                    raise NotebookFailed(out.strip().splitlines()[-1])
-                if process.returncode != 0:
-                    raise NotebookFailed(f"notebook {notebook.name} failed: {err.strip()[-2000:]}")
+        while waiting or busy:
+            for worker in workers:
+                if worker not in busy and waiting:
+                    notebook = waiting.pop(0)
+                    job = {"notebook": str(notebook), "target": str(staging / notebook.name),
+                           "parameters": given(notebook), "timeout": timeout,
+                           "sockets": worker.sockets}  # fmt: skip
+                    worker.stdin.write(json.dumps(job) + "\n")
+                    worker.stdin.flush()
+                    busy[worker] = (notebook, time.perf_counter())
+                    ready.register(worker.stdout, selectors.EVENT_READ, worker)
+            for key, _ in ready.select():
+                worker = key.data
+                ready.unregister(worker.stdout)
+                notebook, started = busy.pop(worker)
+                answer = worker.stdout.readline()
+                if not answer:  # the worker died
+                    worker.errors.seek(0)
+                    raise NotebookFailed(f"notebook {notebook.name} failed: "
+                                         f"{worker.errors.read().strip()[-2000:]}")  # fmt: skip
+                if json.loads(answer)["failed"]:
+                    raise NotebookFailed(json.loads(answer)["failed"])
                 if not quiet:
                     print(f"executed {notebook.name} in {time.perf_counter() - started:.1f} s",
                           flush=True)  # fmt: skip
     finally:
-        for process in running:
-            process.kill()
-            process.wait()
-            _output_of(process)
-
-
-def _execute_one_main(job):
-    """``--execute-one``: run one notebook; a failure is printed and exits with FAILED_EXIT."""
-    job = json.loads(job)
-    try:
-        _execute_one(Path(job["notebook"]), Path(job["target"]), job["parameters"], job["timeout"],
-                     job["sockets"])  # fmt: skip
-    except NotebookFailed as error:
-        print(error, flush=True)
-        return FAILED_EXIT
-    return 0
+        ready.close()
+        for worker in workers:  # done, or stopped: a failure ends the others' notebooks too
+            worker.kill()
+            worker.wait()
+            worker.stdin.close()
+            worker.stdout.close()
+            worker.errors.close()
+            shutil.rmtree(worker.sockets, ignore_errors=True)
 
 
 def build_site(source_dir, html_dir, config=CONFIG):
@@ -461,30 +523,33 @@ def notebook_parameters(notebook, system):
 
 # The page that replaces the paper's results page in a book for another system: this
 # system's main numbers, each glued from the chapter that computes it (label, chapter,
-# glued name, format, unit). A number a chapter did not find is left out, with its words.
+# glued name, unit). A number a chapter did not find is left out, with its words.
 SYSTEM_RESULTS = [
-    ("fixed frequency $\\omega_1$", "03_optimum_tuning", "omega1", ".6f", "rad/s"),
-    ("fixed frequency $\\omega_2$", "03_optimum_tuning", "omega2", ".6f", "rad/s"),
-    ("linear AFC maximum without absorber", "02_linear_afc", "peak_bare", ".5g", "m"),
-    ("linear AFC maximum with this absorber", "02_linear_afc", "peak_tuned", ".5g", "m"),
-    ("reduction of the resonant amplitude, linear model", "02_linear_afc", "reduction", ".4g", ""),
-    ("equal-height $\\bar R$ of the paper's first step", "03_optimum_tuning", "rbar_opt", ".5g",
+    ("fixed frequency $\\omega_1$", "03_optimum_tuning", "omega1", "rad/s"),
+    ("fixed frequency $\\omega_2$", "03_optimum_tuning", "omega2", "rad/s"),
+    ("linear AFC maximum without absorber", "02_linear_afc", "peak_bare", "m"),
+    ("linear AFC maximum with this absorber", "02_linear_afc", "peak_tuned", "m"),
+    ("reduction of the resonant amplitude, linear model", "02_linear_afc", "reduction", ""),
+    ("equal-height $\\bar R$ of the paper's first step", "03_optimum_tuning", "rbar_opt",
      "m"),
     ("equal-height $n_\\eta$ of the paper's second step", "03_optimum_tuning", "n_eta_opt",
-     ".5g", "1/s"),
+     "1/s"),
     ("largest friction ratio for rolling in the band, nonlinear model",
-     "05_friction_frequency", "mu_band_max", ".4g", ""),
+     "05_friction_frequency", "mu_band_max", ""),
     ("forcing frequency of that largest ratio", "05_friction_frequency", "omega_at_mu_max",
-     ".4g", "rad/s"),
+     "rad/s"),
     ("carrier's peak, nonlinear model at the system's force", "07_nonlinear_afc",
-     "nonlinear_peak_tuned", ".4g", "m"),
+     "nonlinear_peak_tuned", "m"),
     ("reduction of the resonant amplitude, nonlinear model", "07_nonlinear_afc",
-     "nonlinear_reduction", ".4g", ""),
+     "nonlinear_reduction", ""),
     ("smallest normal reaction $R/(m g)$ in the steady state at $\\omega_2$ (Fig. 8's "
-     "quantity)", "06_contact_reaction", "normal_min", ".4g", ""),
+     "quantity)", "06_contact_reaction", "normal_min", ""),
     ("force above which the ball leaves the model's domain from rest at $\\omega_2$",
-     "06_contact_reaction", "threshold_g", ".3g", "g"),
+     "06_contact_reaction", "threshold_g", "g"),
 ]  # fmt: skip
+ROUNDED_TO_THREE = {"threshold_g"}
+"""Numbers of that page the chapter computing them writes with 3 significant figures, not
+the model's 4: the force threshold holds to about 0.5 % (chapter 06)."""
 
 
 def _glued_outputs(notebook):
@@ -544,7 +609,7 @@ def system_results_page(executed, path):
 
     values = {}
     rows = []
-    for label, chapter, name, spec, unit in SYSTEM_RESULTS:
+    for label, chapter, name, unit in SYSTEM_RESULTS:
         if chapter not in values:
             notebook = Path(executed) / f"{chapter}.ipynb"
             values[chapter] = glued_values(notebook) if notebook.exists() else {}
@@ -553,6 +618,7 @@ def system_results_page(executed, path):
             continue
         if not math.isfinite(value):
             continue
+        spec = "#.3g" if name in ROUNDED_TO_THREE else "#.4g"  # the precision policy
         number = f"{{glue:text}}`executed/{chapter}.ipynb::{name}:{spec}` {unit}".rstrip()
         rows.append(
             f"| {label} | {number} | {{doc}}`ch. {int(chapter[:2])} <executed/{chapter}>` |"
@@ -622,15 +688,23 @@ def _mark_intro(source, path):
     intro.write_text(title + note + rest)
 
 
-def build_for_parameters(path, target=None, chapter_parameters=None, jobs=None, cache=CACHE):
+DEFAULT_EXECUTED = BOOK / "executed"
+"""The default book's executed notebooks: a book for another system or tower reuses those
+that do not depend on it (:func:`execute_notebooks`' ``reuse``)."""
+
+
+def build_for_parameters(
+    path, target=None, chapter_parameters=None, jobs=None, cache=CACHE, reuse=DEFAULT_EXECUTED
+):
     """Execute every notebook for the system in the YAML file ``path`` and build its own site.
 
     The executed notebooks go to ``target/executed`` and the site to ``target/html``
     (default ``_build/params/<file stem>``). Returns the site's index page. The default
     book is not touched. ``chapter_parameters`` (by notebook stem) adds parameters of a
     chapter's own, such as a smaller budget for its searches (the tests use it; ``make
-    book PARAMS=...`` passes the system only). ``jobs`` and ``cache`` are those of
-    :func:`execute_notebooks`.
+    book PARAMS=...`` passes the system only). ``jobs``, ``cache`` and ``reuse`` are those
+    of :func:`execute_notebooks`: a chapter that does not depend on the system (chapter 14,
+    whose parameter is a tower file) is copied from the default book when it is current.
     """
     from bva_lib.studies.structure import load_structure
 
@@ -645,10 +719,10 @@ def build_for_parameters(path, target=None, chapter_parameters=None, jobs=None, 
         chapter = (chapter_parameters or {}).get(notebook.stem, {})
         return notebook_parameters(notebook, system) | chapter
 
-    return _staged_build(target, parameters, jobs, cache, pages)
+    return _staged_build(target, parameters, jobs, cache, pages, reuse)
 
 
-def _staged_build(target, parameters, jobs, cache, pages=None):
+def _staged_build(target, parameters, jobs, cache, pages=None, reuse=None):
     """A site of its own in ``target``: the book's source copied to a staging folder, the
     notebooks executed with ``parameters`` (a function of the notebook) into
     ``target/executed``, ``pages(source)`` given the chance to rewrite pages, and the HTML
@@ -660,7 +734,7 @@ def _staged_build(target, parameters, jobs, cache, pages=None):
         shutil.copytree(BOOK, source, ignore=shutil.ignore_patterns("executed", ".*"))
         _vendor_assets().vendor(source)  # fail early, before the notebooks run
         executed = target / "executed"
-        execute_notebooks(executed, parameters=parameters, jobs=jobs, cache=cache)
+        execute_notebooks(executed, parameters=parameters, jobs=jobs, cache=cache, reuse=reuse)
         shutil.copytree(executed, source / "executed")
         if pages is not None:
             pages(source)
@@ -679,20 +753,23 @@ def tower_parameters(notebook, tower):
     return {"tower_file": str(tower)} if Path(notebook).stem == TOWER_CHAPTER else {}
 
 
-def build_for_tower(path, target=None, jobs=None, cache=CACHE):
+def build_for_tower(path, target=None, jobs=None, cache=CACHE, reuse=DEFAULT_EXECUTED):
     """The book with the design basis of the tower in the tower file ``path``.
 
     The tower file is read first (:func:`bva_lib.studies.tower_file.read_tower`), so that
     a bad file stops the build before any notebook runs. Chapter 14 is executed for it;
-    the other chapters are the paper's. The site goes to ``_build/towers/<file
-    stem>/html``; the default book is not touched. Returns the site's index page.
+    the other chapters are the paper's, copied from the default book (``reuse``) when they
+    are current there. The site goes to ``_build/towers/<file stem>/html``; the default
+    book is not touched. Returns the site's index page.
     """
     from bva_lib.studies.tower_file import read_tower
 
     read_tower(path)  # raises ValueError before any notebook runs
     tower = str(Path(path).resolve())
     target = Path(target) if target else ROOT / "_build" / "towers" / Path(path).stem
-    return _staged_build(target, lambda notebook: tower_parameters(notebook, tower), jobs, cache)
+    return _staged_build(
+        target, lambda notebook: tower_parameters(notebook, tower), jobs, cache, reuse=reuse
+    )
 
 
 def _build_other(build, path, jobs):
@@ -719,10 +796,10 @@ def main(argv=None):
     parser.add_argument("--params", help="YAML file: build the whole book for that system")
     parser.add_argument("--tower", help="tower file: chapter 14's design basis for that tower")
     parser.add_argument("--jobs", type=int, help="notebooks executed at once (default: cores)")
-    parser.add_argument("--execute-one", help=argparse.SUPPRESS)  # a worker of --jobs
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)  # of --jobs
     args = parser.parse_args(argv)
-    if args.execute_one:
-        return _execute_one_main(args.execute_one)
+    if args.worker:
+        return _worker_main()
     if args.params and args.tower:
         print("make book: give PARAMS=... or TOWER=..., not both", file=sys.stderr)
         return 2

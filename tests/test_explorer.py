@@ -73,7 +73,7 @@ def test_moving_a_slider_updates_figure_and_numbers(explorer):
     assert explorer.results["peak"] == pytest.approx(_dense_peak(changed), rel=1e-7)
     assert explorer.results["omega_abs"] == pytest.approx(np.sqrt(9.81 / (1.4 * 5.2)))
     assert explorer.results["bare_peak"] == before["bare_peak"]  # the bare carrier is unchanged
-    assert f"{explorer.results['peak']:.4f} m" in explorer.summary.value
+    assert f"{explorer.results['peak']:#.4g} m" in explorer.summary.value
     response = bva_lib.frequency_response(changed, np.linspace(*_band(changed, (0.8, 1.25)), 49))
     assert explorer.results["nonlinear_peak"] == pytest.approx(
         np.max(response.x_amplitude), rel=0.02
@@ -132,10 +132,10 @@ def test_switching_automatic_updates_back_on_computes_at_once(explorer):
 @pytest.mark.parametrize(
     "values, peak, bare_peak",
     [
-        ({"f0": 0.0}, "0.0000 m", "0.0000 m"),
-        ({"n_x": 0.0}, "1.4051 m", "unbounded"),
+        ({"f0": 0.0}, "0 m", "0 m"),
+        ({"n_x": 0.0}, "1.405 m", "unbounded"),
         ({"n_x": 0.0, "n_eta": 0.0}, "unbounded", "unbounded"),
-        ({"nu": 0.0}, "3.7741 m", "3.7741 m"),
+        ({"nu": 0.0}, "3.774 m", "3.774 m"),
     ],
 )
 def test_the_ends_of_the_sliders_give_numbers_not_errors(values, peak, bare_peak):

@@ -203,7 +203,7 @@ def test_a_tuning_step_without_a_solution_is_said_in_words(tmp_path):
             (tmp_path / notebook.stem / f"{notebook.stem}.ipynb").read_bytes()
         )
     page = build_book.system_results_page(executed, FAMILY / "overdamped.yaml")
-    assert "omega1:.6f" in page and "rbar_opt" not in page and "peak_tuned:" in page
+    assert "omega1:#.4g" in page and "rbar_opt" not in page and "peak_tuned:" in page
 
 
 def build_book_system(name):

@@ -169,6 +169,31 @@ def test_notebooks_run_two_at_a_time_get_their_own_parameters_and_no_progress_ba
     assert printed == ["1 1\n", "1 2\n", "1 3\n"]  # headless, each its own parameters
 
 
+def test_a_notebook_is_reused_only_when_source_and_parameters_are_the_same(build_book, tmp_path):
+    """A book for another system copies the default book's notebooks that do not depend on
+    it; a changed source or other parameters execute it again."""
+    source = _notebook(tmp_path / "src" / "01_n.ipynb", ["x = 0", "import os\nprint(os.getpid())"])
+    cells = json.loads(source.read_text())
+    cells["cells"][0]["metadata"]["tags"] = ["parameters"]
+    source.write_text(json.dumps(cells))
+    (first,) = build_book.execute_notebooks(tmp_path / "a", notebooks=[source], quiet=True)
+    assert load(first)["metadata"]["bva"]["fingerprint"] == build_book.fingerprint(source)
+
+    def pid(path):  # what the kernel printed
+        outputs = [o for c in load(path)["cells"] for o in c.get("outputs", [])]
+        return "".join("".join(o["text"]) for o in outputs if o.get("name") == "stdout")
+
+    def again(folder, **options):
+        (path,) = build_book.execute_notebooks(tmp_path / folder, notebooks=[source], quiet=True,
+                                               reuse=tmp_path / "a", **options)  # fmt: skip
+        return path
+
+    assert pid(again("b")) == pid(first)  # copied, not run: the same kernel's output
+    assert pid(again("c", parameters={"x": 1})) != pid(first)
+    source.write_text(source.read_text().replace('"x = 0"', '"x = 2"'))
+    assert pid(again("d")) != pid(first)
+
+
 def test_injected_parameters_run_and_are_collapsed(build_book, tmp_path):
     source = ROOT / "notebooks" / "02_linear_afc.ipynb"
     before = source.read_text()
@@ -349,7 +374,7 @@ def test_results_page_claims_figures_and_nonlinear_numbers(built_site, executed_
     # the nonlinear numbers: beside the linear ones, without an agreement verdict
     beyond = page.split("Beyond the paper's linear model")[1].split("The paper's figures")[0]
     nonlinear = build_book.glued_values(executed_notebooks["07_nonlinear_afc"])
-    assert f"{nonlinear['nonlinear_peak_tuned']:.4f}" in beyond
+    assert f"{nonlinear['nonlinear_peak_tuned']:.4g}" in beyond
     assert "yes" not in beyond
 
 
@@ -521,3 +546,107 @@ def test_the_glossary_explains_the_terms_readers_ask_for():
     for term in terms:
         assert f"\n{term}\n" in text, term
     assert "glossary" in (ROOT / "book" / "_toc.yml").read_text()
+
+
+FINDINGS = "```{admonition} What this chapter finds"
+CLOSING = "## Limits and what comes next"
+BEYOND_THE_PAPER = EXPECTED[6:]  # chapters 7 to 14
+
+
+def findings_of(markdown):
+    """The bullets of the findings block in a Markdown text (its options line left out)."""
+    block = markdown.partition(FINDINGS)[2].partition("```")[0]
+    return re.split(r"\n- ", "\n" + block.split("\n", 2)[-1].strip())[1:]
+
+
+def findings_and_closing(name):
+    """The findings block of a source notebook (its bullets) and its closing section's text."""
+    cells = load(ROOT / "notebooks" / f"{name}.ipynb")["cells"]
+    prose = ["".join(c["source"]) for c in cells if c["cell_type"] == "markdown"]
+    bullets = findings_of(next((text for text in prose[:2] if FINDINGS in text), ""))
+    sections = "\n".join(prose).split("\n## ")
+    closing = "## " + sections[-1] if len(sections) > 1 else ""
+    return bullets, closing
+
+
+@pytest.mark.parametrize("name", EXPECTED)
+def test_each_chapter_opens_with_its_findings_and_ends_with_its_limits(name):
+    """Three to five findings at the top, each with a number of this build (glued); the
+    chapter's last section states its limits and what the next chapter takes from it."""
+    bullets, closing = findings_and_closing(name)
+    assert 3 <= len(bullets) <= 5, (name, len(bullets))
+    for bullet in bullets:
+        assert "{glue:" in bullet, (name, bullet[:80])
+    assert closing.startswith(CLOSING), (name, closing[:80])
+    assert "**Next.**" in closing or name == EXPECTED[-1], name
+    if name in BEYOND_THE_PAPER:
+        assert "**Where these results hold.**" in closing, name
+
+
+def test_the_findings_check_reads_a_block():
+    text = (
+        f"# T\n\nIntro.\n\n{FINDINGS}\n:class: tip\n- one {{glue:text}}`a`\n- two\n  more\n```\n"
+    )
+    bullets = findings_of(text)
+    assert bullets == ["one {glue:text}`a`", "two\n  more"]
+
+
+def test_each_chapter_page_shows_its_findings_before_its_first_section(built_site):
+    for name in EXPECTED:
+        page = (built_site / "executed" / f"{name}.html").read_text(encoding="utf-8")
+        main = page[page.find("<main") :]
+        first_section = re.search(r"<h2>(?!\s*Contents\s*</h2>)", main)  # not the print TOC
+        assert "What this chapter finds" in main, name
+        assert main.find("What this chapter finds") < first_section.start(), name
+
+
+def test_each_glued_number_has_one_rounding_on_every_page(built_site, executed_notebooks):
+    from pages import book_numbers, site_texts, two_values
+
+    from bva_lib.faces.paper import PAPER_VALUES
+
+    quoted = {f"{v.value:.{v.decimals}f}" for v in PAPER_VALUES.values()}
+    executed = next(iter(executed_notebooks.values())).parent
+    faults = two_values(book_numbers(executed), site_texts(built_site), quoted)
+    assert not faults, "\n".join(faults)
+
+
+def test_the_rounding_check_finds_a_number_written_twice():
+    from pages import read_text, two_values
+
+    texts = {"a.html": "the peak is 1.391 m", "b.html": "a peak of 1.3913 m and 0.18 1/s"}
+    assert len(two_values({"peak": 1.3912879, "n_eta": 0.18}, texts)) == 1
+    assert two_values({"peak": 1.3912879}, texts, quoted={"1.3913"}) == []
+    assert two_values({"peak": 1.3912879}, {"a.html": "1.391 and 1.391"}) == []
+    # two quantities that happen to be close, told apart by their units
+    assert two_values({"x": 1.3291}, {"a.html": "a radius of 1.33 m at 1.329 rad/s"}) == []
+    assert two_values({"x": 1.3291}, {"a.html": "1.33 m", "b.html": "1.329 m in a table"})
+    compared = "<main><table><thead><tr><th>paper</th><th>ours</th></tr></thead>1.3913</table>"
+    assert read_text(compared + " 1.391</main>").split() == ["1.391"]
+    units = "<thead><tr><th>swing (°)</th><th>mu</th></tr></thead><tr><td>35.6</td><td>0.3"
+    assert (
+        read_text(f"<main><table>{units}</td></tr></table></main>").strip()
+        == "swing (°) | mu ; 35.6 ° | 0.3"
+    )
+
+
+def test_the_prose_links_library_names_and_prints_no_markdown_table(built_site):
+    from pages import bare_library_paths, raw_markdown_tables
+
+    for page in sorted(built_site.rglob("*.html")):
+        if "_api" in page.parts:
+            continue
+        text = page.read_text(encoding="utf-8")
+        assert not bare_library_paths(text), (page.name, bare_library_paths(text))
+        assert not raw_markdown_tables(text), (page.name, raw_markdown_tables(text))
+
+
+def test_the_page_checks_find_a_bare_path_and_a_raw_table():
+    from pages import bare_library_paths, raw_markdown_tables
+
+    bare = '<main><code class="docutils literal notranslate"><span class="pre">bva_lib.tune</span>'
+    linked = '<a><code class="xref py py-func docutils literal notranslate">bva_lib.tune</code>'
+    assert bare_library_paths(bare + "</code></main>") == ["bva_lib.tune"]
+    assert bare_library_paths(f"<main>{linked}</a></main>") == []
+    assert raw_markdown_tables("<main><p>| a | b |\n|---|---|</p></main>")
+    assert not raw_markdown_tables("<main><table><tr><td>a</td></tr></table></main>")

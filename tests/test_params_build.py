@@ -9,7 +9,7 @@ from pathlib import Path
 
 import other_books
 import pytest
-from pages import plain_symbols
+from pages import plain_symbols, read_text
 
 ROOT = Path(__file__).resolve().parent.parent
 SITE = other_books.SITE  # the tall tower with the ball radius a user first thinks of
@@ -70,8 +70,9 @@ def test_a_second_complete_site_with_its_own_numbers(site, built_site):
     default = (built_site / "executed" / "02_linear_afc.html").read_text()
     tower = (site / "executed" / "02_linear_afc.html").read_text()
     # the carrier without absorber: f0 / (2 n_x sqrt(omega0^2 - n_x^2))
-    assert "3.774082" in default and "3.774082" not in tower
-    assert "5.771163" in tower  # 0.012 g / (2 * 0.012 * sqrt(0.85^2 - 0.012^2)) for the tower
+    default, tower = read_text(default), read_text(tower)
+    assert "3.774 m" in default and "3.774 m" not in tower
+    assert "5.771 m" in tower  # 0.012 g / (2 * 0.012 * sqrt(0.85^2 - 0.012^2)) for the tower
 
     # notebooks that do not depend on the system are the same: the model's derivation
     def article(folder):
@@ -116,8 +117,8 @@ def test_the_notebooks_derive_the_forcing_frequency_from_the_system(site):
 
     omega2 = bva_lib.fixed_point_frequencies(load_structure(SITE)[1].params)[1]
     for name in ("04_friction_time", "06_contact_reaction", "11_sliding"):
-        page = (site / "executed" / f"{name}.html").read_text()
-        assert f"ω = {omega2:.7f} rad/s" in page, name  # the status line of the run
+        page = read_text((site / "executed" / f"{name}.html").read_text())
+        assert f"{omega2:#.4g} rad/s" in page, name  # the frequency of the run, by the policy
 
 
 def test_the_tower_s_prose_writes_symbols_typeset(site):
@@ -139,7 +140,7 @@ def test_the_results_page_gives_the_system_s_own_numbers(site):
 
     page = text("results.html")
     assert "This system's results" in page and "tall_tower_given.yaml" in page
-    assert "5.7712 m" in page  # the tower's bare peak, as in chapter 02
+    assert "5.771 m" in page  # the tower's bare peak, as in chapter 02
     assert r"\(\bar R\) = 9.9 m, \(n_\eta\) = 0.09 1/s" in page  # the file's absorber, typeset
     assert "agrees" not in page and "3.774" not in page  # no comparison with the paper's
     assert "Where the planar results hold" in page  # from chapter 12 of this build

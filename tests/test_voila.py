@@ -82,7 +82,7 @@ def test_dragging_a_slider_updates_plots_and_numbers(explorer_url):
             timeout=READY_TIMEOUT_MS,
         )
         before, images_before = _numbers(page), _images(page)
-        assert before["largest linear amplitude"] == pytest.approx(1.0299, abs=1e-4)
+        assert before["largest linear amplitude"] == pytest.approx(1.0299, abs=5e-4)
         assert len(images_before) == 2
 
         # drag the handle of the rbar slider (the fifth) to the right
@@ -97,8 +97,8 @@ def test_dragging_a_slider_updates_plots_and_numbers(explorer_url):
 
         table = "document.querySelector('.bva-explorer-numbers').innerText"
         page.wait_for_function(
-            f"!{table}.includes('{before['largest linear amplitude']:.4f} m')"
-            f" && !{table}.includes('{before['largest nonlinear amplitude']:.4f} m')",
+            f"!{table}.includes('{before['largest linear amplitude']:#.4g} m')"
+            f" && !{table}.includes('{before['largest nonlinear amplitude']:#.4g} m')",
             timeout=READY_TIMEOUT_MS,
         )
         page.wait_for_function(

@@ -31,11 +31,33 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; }
 """
 
 
+def design_number(value):
+    """A load or design quantity as the design basis writes it: 3 significant figures (the
+    book's precision policy; the loads are known no better), trailing zeros kept, and
+    thousands separated from 10,000 on (1.53e6 kg as ``1,530,000``); NaN as ``–``.
+
+    Examples
+    --------
+    >>> design_number(0.35323), design_number(0.5), design_number(1530000.0)
+    ('0.353', '0.500', '1,530,000')
+    """
+    if not math.isfinite(value):
+        return "–"
+    if abs(value) >= 1e4:
+        return f"{float(f'{value:.3g}'):,.0f}"
+    return f"{value:#.3g}".rstrip(".")
+
+
+SETTING_KEYS = ("rbar_m", "n_eta_per_s")
+"""The absorber's setting among its figures: quantities of the model, written with 4
+significant figures where the hardware has 3 (the precision policy)."""
+
+
 def _number(value):
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, int | float):
-        return "–" if not math.isfinite(value) else f"{value:.4g}"
+        return design_number(value)
     return html.escape(str(value))
 
 
@@ -160,8 +182,15 @@ def design_basis_html(basis, source_text=None):
             for k, v in (basis.tower | basis.site).items()]  # fmt: skip
     parts.append(_table(["quantity", "value", "unit"], rows, numeric=(1,)))
     parts.append("<h2>The absorber</h2>")
-    rows = [(html.escape(_split_key(k)[0]), _number(v), html.escape(_split_key(k)[1]))
-            for k, v in basis.absorber.items() if k != "message"]  # fmt: skip
+    rows = [
+        (
+            html.escape(_split_key(k)[0]),
+            f"{v:#.4g}" if k in SETTING_KEYS else _number(v),
+            html.escape(_split_key(k)[1]),
+        )
+        for k, v in basis.absorber.items()
+        if k != "message"
+    ]
     parts.append(_table(["quantity", "value", "unit"], rows, numeric=(1,)))
     parts.append(f"<p>{html.escape(basis.absorber['message'])}</p>")
     parts.append("<h2>Checks</h2>")
@@ -170,7 +199,7 @@ def design_basis_html(basis, source_text=None):
             html.escape(c.name),
             _number(c.value),
             html.escape(c.sense),
-            _number(c.limit),
+            f"{c.limit:.3g}",
             html.escape(c.unit),
             _verdict(c.passed),
             html.escape(c.load_case),
@@ -194,7 +223,7 @@ def design_basis_html(basis, source_text=None):
             (
                 html.escape(c.name),
                 _number(c.value),
-                _number(c.limit),
+                f"{c.limit:.3g}",
                 html.escape(c.unit),
                 _verdict(c.passed),
                 html.escape(c.load_case),
@@ -253,10 +282,11 @@ def design_basis_html(basis, source_text=None):
 # ---------------------------------------------------------------------------- the book's tables
 
 
-def _shown(value, spec=".4g"):
-    if isinstance(value, float) and not math.isfinite(value):
-        return "–"
-    return value if isinstance(value, str) else f"{value:{spec}}"
+def _shown(value):
+    """A table's cell: text as it is, a number by :func:`design_number`."""
+    if isinstance(value, str) or isinstance(value, bool):
+        return str(value)
+    return design_number(value)
 
 
 def checks_table(checks):
@@ -267,7 +297,7 @@ def checks_table(checks):
         (
             c.name,
             _shown(c.value),
-            f"{'≤' if c.sense == '<=' else '≥'} {c.limit:.4g}",
+            f"{'≤' if c.sense == '<=' else '≥'} {c.limit:.3g}",
             c.unit,
             "**pass**" if c.passed else "**FAIL**",
             c.load_case,
@@ -284,9 +314,8 @@ def cases_table(cases):
     and the figures that size the hardware."""
     from .tables import markdown_table
 
-    def figure(case, key, scale=1.0, spec=".3g"):
-        value = case.values.get(key, (math.nan, ""))[0] * scale
-        return _shown(value, spec)
+    def figure(case, key, scale=1.0):
+        return _shown(case.values.get(key, (math.nan, ""))[0] * scale)
 
     rows = [
         (
@@ -319,11 +348,11 @@ def alternatives_table(alternatives):
     rows = [
         (
             a.name,
-            _shown(a.moving_mass_kg / 1000, ".3g"),
-            _shown(a.stroke_m, ".3g"),
-            _shown(100 * a.added_damping_ratio, ".3g"),
-            _shown(a.acceleration_peak_m_s2, ".3g"),
-            _shown(100 * a.reduction, ".3g"),
+            _shown(a.moving_mass_kg / 1000),
+            _shown(a.stroke_m),
+            _shown(100 * a.added_damping_ratio),
+            _shown(a.acceleration_peak_m_s2),
+            _shown(100 * a.reduction),
             a.space,
         )
         for a in alternatives

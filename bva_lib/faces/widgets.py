@@ -285,17 +285,19 @@ def _linear_grid(params, band, n):
     return np.unique(grid[(grid >= band[0]) & (grid <= band[1])])
 
 
-def _number(value, unit, decimals=4):
+def _number(value, unit):
     """A value for the table of numbers; inf is an undamped resonance, nan no value.
 
-    At least ``decimals`` decimals, and as many as show four significant digits.
+    Four significant figures, the book's precision for the model's quantities (trailing
+    zeros kept: 1.030, 0.1800), in fixed notation; zero is written 0.
     """
     if math.isinf(value):
         return "unbounded (an undamped mode)"
     if math.isnan(value):
         return "none"
-    if value != 0:
-        decimals = max(decimals, 3 - math.floor(math.log10(abs(value))))
+    if value == 0:
+        return f"0 {unit}".strip()
+    decimals = max(0, 3 - math.floor(math.log10(abs(float(f"{value:.4g}")))))
     return f"{value:.{decimals}f} {unit}".strip()
 
 
@@ -653,11 +655,11 @@ class Explorer:
         r = self.results
         peak = _number(r["peak"], "m")
         if math.isfinite(r["peak"]) and r["peak"] > 0:
-            peak += f" at {r['peak_omega']:.4f} rad/s"
+            peak += f" at {_number(r['peak_omega'], 'rad/s')}"
         rows = [
             ("largest linear amplitude", peak),
             ("without absorber", _number(r["bare_peak"], "m")),
-            ("reduction (linear)", _number(r["reduction"], "", 3)),
+            ("reduction (linear)", _number(r["reduction"], "")),
             ("ball frequency √(g/(1.4 R̄))", _number(r["omega_abs"], "rad/s")),
         ]
         if "nonlinear_peak" in r:
