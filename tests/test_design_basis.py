@@ -248,7 +248,7 @@ def test_the_pendulums_length_is_g_over_its_frequency_squared(tv):
     length = tv.params.g / omega_t**2
     assert length == pytest.approx(1.4 * rbar / share, rel=1e-12)
     pendulum = next(a for a in tv.alternatives if a.name == "pendulum TMD")
-    shown = re.search(r"length g / omega_t\^2 = ([0-9.]+) m", pendulum.space)
+    shown = re.search(r"length g/ω_t² = ([0-9.]+) m", pendulum.space)
     assert shown, pendulum.space
     assert float(shown.group(1)) == pytest.approx(length, rel=5e-3)
     assert pendulum.moving_mass_kg == pytest.approx(

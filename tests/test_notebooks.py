@@ -402,7 +402,7 @@ def test_the_results_page_and_chapter_07_say_where_the_ball_leaves_its_plane(
     # refined between the grid's frequencies, on both sides of the grid's band
     assert omega[leaves[0] - 1] < low < omega[leaves[0]]
     assert omega[leaves[-1]] < high < omega[leaves[-1] + 1]
-    band = f"{low:.4g}–{high:.4g} rad/s"
+    band = f"{low:#.4g}–{high:#.4g} rad/s"
     validity = build_book.glued_values(executed_notebooks["12_spatial_motion"])["validity_text"]
     assert f"carrier fixed in y at {band}" in validity
     page = re.sub(r"<[^>]+>", "", (built_site / "results.html").read_text()).replace("\u2019", "'")

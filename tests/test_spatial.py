@@ -424,7 +424,7 @@ def test_the_band_s_edges_do_not_depend_on_the_grid(band_on_grids):
     assert coarse.refined == fine.refined == [(True, True)]
     np.testing.assert_allclose(coarse.intervals, fine.intervals, rtol=0, atol=2e-6)
     ((low, high),) = fine.intervals
-    assert fine.text == f"{low:.4g}–{high:.4g}" and fine.width == pytest.approx(high - low)
+    assert fine.text == f"{low:#.4g}–{high:#.4g}" and fine.width == pytest.approx(high - low)
 
 
 @pytest.mark.parametrize("side", [0, 1])

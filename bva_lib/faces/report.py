@@ -53,6 +53,11 @@ SETTING_KEYS = ("rbar_m", "n_eta_per_s")
 significant figures where the hardware has 3 (the precision policy)."""
 
 
+def _unit(unit):
+    """A unit as a reader reads it: ``m/s^2`` as m/s², ``m2`` and ``m^2`` as m²."""
+    return unit.replace("^2", "²").replace("m2", "m²")
+
+
 def _number(value):
     if isinstance(value, bool):
         return "yes" if value else "no"
@@ -200,7 +205,7 @@ def design_basis_html(basis, source_text=None):
             _number(c.value),
             html.escape(c.sense),
             f"{c.limit:.3g}",
-            html.escape(c.unit),
+            html.escape(_unit(c.unit)),
             _verdict(c.passed),
             html.escape(c.load_case),
             html.escape(c.basis),
@@ -224,7 +229,7 @@ def design_basis_html(basis, source_text=None):
                 html.escape(c.name),
                 _number(c.value),
                 f"{c.limit:.3g}",
-                html.escape(c.unit),
+                html.escape(_unit(c.unit)),
                 _verdict(c.passed),
                 html.escape(c.load_case),
             )
@@ -298,7 +303,7 @@ def checks_table(checks):
             c.name,
             _shown(c.value),
             f"{'≤' if c.sense == '<=' else '≥'} {c.limit:.3g}",
-            c.unit,
+            _unit(c.unit),
             "**pass**" if c.passed else "**FAIL**",
             c.load_case,
         )
@@ -378,5 +383,5 @@ def quantities_table(values, labels):
     for key, words in labels.items():
         entry = values[key]
         value, unit = entry if isinstance(entry, tuple) else (entry, "")
-        rows.append((words, _shown(value), unit))
+        rows.append((words, _shown(value), _unit(unit)))
     return markdown_table(rows, ["quantity", "value", "unit"], align="lrl")

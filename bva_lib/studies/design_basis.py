@@ -503,8 +503,9 @@ def _earthquake_case(params, record, pga):
             "normal_min": (float(np.min(run.normal)), "m g"),
         }
     return CaseResult(
-        f"earthquake ({record})",
-        f"the record {record}" + (f" scaled to a PGA of {pga:.3g} m/s^2" if pga else ""),
+        f"earthquake ({record.replace('_', ' ')})",
+        f"the record {record.replace('_', ' ')}"
+        + (f" scaled to a PGA of {pga:.3g} m/s²" if pga else ""),
         "nonlinear, the record",
         bool(run.valid),
         run.message,
@@ -571,7 +572,7 @@ def _alternatives(params, modal_mass, ball, uls_wind, sls_wind, bare_peak, ball_
             ball["total_ball_mass_kg"],
             ball_stroke,
             f"a cavity of radius {ball['cavity_radius_m']:.3g} m "
-            f"(R - r = g / (1.4 omega_a^2) = {params.rbar:.3g} m)",
+            f"(R̄ = g/(1.4 ω_a²) = {params.rbar:#.4g} m)",
             ball["cavity_radius_m"],
             added,
             ball_peak,
@@ -583,7 +584,7 @@ def _alternatives(params, modal_mass, ball, uls_wind, sls_wind, bare_peak, ball_
             "pendulum TMD",
             m_t,
             stroke,
-            f"a pendulum of length g / omega_t^2 = {length:.3g} m",
+            f"a pendulum of length g/ω_t² = {length:.3g} m",
             length,
             added,
             peak,

@@ -989,9 +989,10 @@ class PlaneBand:
 
     @property
     def text(self):
-        """The intervals as text, "1.307–1.338, 1.4" (empty when there are none), rad/s."""
-        return ", ".join(f"{low:.4g}" if f"{low:.4g}" == f"{high:.4g}" else
-                         f"{low:.4g}–{high:.4g}" for low, high in self.intervals)  # fmt: skip
+        """The intervals as text, "1.307–1.338, 1.400" (empty when there are none), rad/s:
+        4 significant figures, trailing zeros kept (the book's precision policy)."""
+        edges = [(f"{low:#.4g}", f"{high:#.4g}") for low, high in self.intervals]
+        return ", ".join(low if low == high else f"{low}–{high}" for low, high in edges)
 
     @property
     def width(self):
