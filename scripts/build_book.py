@@ -364,7 +364,9 @@ def _reused(notebook, parameters, reuse, staging, quiet):
         return False
     shutil.copy(Path(reuse) / notebook.name, staging / notebook.name)
     if not quiet:
-        print(f"reused {notebook.name} (unchanged since {Path(reuse).name}/)", flush=True)
+        shown = Path(reuse).relative_to(ROOT) if Path(reuse).is_relative_to(ROOT) else reuse
+        print(f"reused {notebook.name} from {shown} (the same source, parameters and library)",
+              flush=True)  # fmt: skip
     return True
 
 
