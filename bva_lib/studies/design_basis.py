@@ -949,7 +949,7 @@ def _robustness(spec, params, sls_wind, uls_wind, geometry, wind_info):
             trial = dataclasses.replace(
                 params, omega0=k * params.omega0, n_x=d * zeta * k * params.omega0
             )
-            label = f"frequency x {k:g}, damping x {d:g}"
+            label = f"frequency × {k:g}, damping × {d:g}"
             sigma = math.sqrt(wind_variances(trial, sls_wind, rtol=RTOL)["absolute_acceleration"])
             comfort = peak_factor(upcrossing_rate(trial, sls_wind), DURATION) * sigma
             eta_sigma = math.sqrt(wind_variances(trial, uls_wind, rtol=RTOL)["eta"])

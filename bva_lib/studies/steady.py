@@ -40,9 +40,9 @@ __all__ = [
 EQUATOR, DETACHED, SOLVER_FAILED = "equator", "detached", "solver_failed"
 LEFT_DOMAIN = (EQUATOR, DETACHED)
 MESSAGES = {
-    EQUATOR: "the ball reached the cavity's equator |eta| = pi/2 at t = {t:.6g} s: "
+    EQUATOR: "the ball reached the cavity's equator |eta| = pi/2 at t = {t:#.4g} s: "
     "outside the model",
-    DETACHED: "the normal reaction fell to zero at t = {t:.6g} s: the ball detaches (6.8), "
+    DETACHED: "the normal reaction fell to zero at t = {t:#.4g} s: the ball detaches (6.8), "
     "outside the model",
 }
 
