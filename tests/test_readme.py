@@ -5,7 +5,8 @@ as they are (``bva`` and ``.venv/bin/papermill``), except ``make``, whose target
 checked by ``make -n`` (a dry run): ``make book`` and ``make test`` are the suite's own
 subject (the notebooks and the books for other structures are run by
 ``test_notebooks.py``, ``test_params_build.py`` and ``test_family_books.py``). YAML blocks
-must be structures the book accepts.
+must be structures the book accepts. The shell blocks of CONTRIBUTING.md run the same way
+(they hold ``make`` lines, dry-run).
 """
 
 import os
@@ -23,18 +24,20 @@ from bva_lib.studies.tower_file import tower_from
 from bva_lib.system.inputs import check_keys
 
 README = ROOT / "README.md"
+CONTRIBUTING = ROOT / "CONTRIBUTING.md"
 BIN = Path(sys.executable).parent
 FENCE = re.compile(r"^```(\w*)\n(.*?)^```", re.MULTILINE | re.DOTALL)
 
 
-def blocks(language):
-    """The README's code blocks in ``language``, with their line numbers."""
-    text = README.read_text(encoding="utf-8")
+def blocks(language, path=README):
+    """The code blocks of ``path`` (the README) in ``language``, with their line numbers."""
+    text = path.read_text(encoding="utf-8")
+    prefix = "" if path == README else f"{path.stem}-"
     found = []
     for match in FENCE.finditer(text):
         if match.group(1) == language:
             line = text.count("\n", 0, match.start()) + 1
-            found.append(pytest.param(match.group(2), id=f"line{line}"))
+            found.append(pytest.param(match.group(2), id=f"{prefix}line{line}"))
     return found
 
 
@@ -52,6 +55,7 @@ def run(argv, timeout=600):
 
 def test_the_readme_has_blocks_of_each_kind():
     assert len(blocks("python")) >= 4 and len(blocks("bash")) >= 4 and blocks("yaml")
+    assert blocks("bash", CONTRIBUTING)
 
 
 @pytest.mark.slow
@@ -62,7 +66,7 @@ def test_python_block_runs_as_printed(block):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("block", blocks("bash"))
+@pytest.mark.parametrize("block", blocks("bash") + blocks("bash", CONTRIBUTING))
 def test_shell_block_runs_as_printed(block):
     commands = [argv for argv in command_lines(block) if argv]
     assert commands
