@@ -5,7 +5,8 @@ build) for each structure file in ``examples/family/`` and ``examples/tall_tower
 two at a time on local processes, and prints each notebook's execution time per
 structure, each structure's total, and the wall time of the whole run against the sum
 (the saving of running them in parallel). Writes the figures as JSON to
-``_build/bench/family_books.json``. Run with ``make bench``.
+``_build/bench/family_books.json``. Run by hand:
+``.venv/bin/python benchmarks/bench_family_books.py`` (``make bench`` runs ``bench.py`` only).
 """
 
 import json

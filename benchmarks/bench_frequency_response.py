@@ -13,7 +13,9 @@ Prints the time per frequency of both, their ratio and the largest relative
 differences in ``x_amplitude`` and ``mu_max``; and the cost of the planar-stability
 check (the out-of-plane Floquet multipliers of every orbit) as the ratio of
 ``frequency_response`` with it to ``frequency_response(..., planar_stability=False)``
-over the same frequencies (target: at most 1.5). Run with ``make bench``.
+over the same frequencies (target: at most 1.5). Run by hand,
+``.venv/bin/python benchmarks/bench_frequency_response.py``: ``make bench`` runs
+``bench.py``, which measures the same speed among the rest.
 """
 
 import platform
