@@ -128,8 +128,8 @@ def read_text(page_html):
         if "paper" in [header.lower() for header in headers]:
             return " "
         units = [(_HEADER_UNIT.search(header) or [None, ""])[1] for header in headers]
-        unit_column = [header.lower() for header in headers].index("unit") if "unit" in [
-            header.lower() for header in headers] else None  # fmt: skip
+        lowered = [header.lower() for header in headers]
+        unit_column = lowered.index("unit") if "unit" in lowered else None
         rows = []
         for row in _ROW.findall(table.group(0)):
             cells = [_text(cell).strip() for cell in _CELL.findall(row)]
@@ -216,25 +216,18 @@ def two_values(values, texts, quoted=()):
     return faults
 
 
-def book_numbers(executed):
-    """The finite numbers glued in the executed notebooks, by ``chapter::name``."""
+def book_numbers(executed, glued_values):
+    """The finite numbers glued in the executed notebooks, by ``chapter::name``;
+    ``glued_values`` is the build script's reader of one notebook
+    (``scripts/build_book.py``)."""
     import math
 
-    values = {}
-    for notebook in sorted(Path(executed).glob("*.ipynb")):
-        for cell in json.loads(notebook.read_text())["cells"]:
-            for output in cell.get("outputs", []):
-                scrap = output.get("metadata", {}).get("scrapbook")
-                text = output.get("data", {}).get(f"{(scrap or {}).get('mime_prefix')}text/plain")
-                if not scrap or text is None:
-                    continue
-                try:
-                    value = float(text)
-                except ValueError:
-                    continue
-                if math.isfinite(value) and text not in ("True", "False"):
-                    values[f"{notebook.stem}::{scrap['name']}"] = value
-    return values
+    return {
+        f"{notebook.stem}::{name}": float(value)
+        for notebook in sorted(Path(executed).glob("*.ipynb"))
+        for name, value in glued_values(notebook).items()
+        if isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    }
 
 
 def site_texts(site):
@@ -277,11 +270,14 @@ def raw_markdown_tables(page_html):
 if __name__ == "__main__":  # python tests/pages.py SITE EXECUTED: what the checks find
     import sys
 
+    from conftest import load_script
+
     from bva_lib.faces.paper import PAPER_VALUES
 
     site, executed = Path(sys.argv[1]), Path(sys.argv[2])
     quoted = {f"{v.value:.{v.decimals}f}" for v in PAPER_VALUES.values()}
-    for line in two_values(book_numbers(executed), site_texts(site), quoted):
+    numbers = book_numbers(executed, load_script("build_book").glued_values)
+    for line in two_values(numbers, site_texts(site), quoted):
         print("two values:", line)
     for page in sorted(site.rglob("*.html")):
         if "_api" in page.parts:

@@ -460,3 +460,14 @@ def test_a_ball_mass_out_of_range_names_the_file_and_the_key(tmp_path, ball_mass
     assert len(lines) == 1, err
     assert str(path) in lines[0]
     assert "ball_mass_kg" in lines[0]
+
+
+def test_a_checks_margin_is_its_room_to_the_limit_over_the_limit():
+    from bva_lib.studies.design_basis import Check
+
+    below = Check("comfort", 0.15, 0.2, "m/s^2", True, "wind")
+    above = Check("friction", 0.9, 0.6, "", True, "lining", sense=">=")
+    failed = Check("stroke", 0.5, 0.4, "m", False, "earthquake")
+    assert below.margin == pytest.approx(0.25) and above.margin == pytest.approx(0.5)
+    assert failed.margin == pytest.approx(-0.25)
+    assert math.isnan(Check("x", math.nan, 1.0, "", False, "c").margin)

@@ -600,14 +600,17 @@ def test_each_chapter_page_shows_its_findings_before_its_first_section(built_sit
         assert main.find("What this chapter finds") < first_section.start(), name
 
 
-def test_each_glued_number_has_one_rounding_on_every_page(built_site, executed_notebooks):
+def test_each_glued_number_has_one_rounding_on_every_page(
+    built_site, executed_notebooks, build_book
+):
     from pages import book_numbers, site_texts, two_values
 
     from bva_lib.faces.paper import PAPER_VALUES
 
     quoted = {f"{v.value:.{v.decimals}f}" for v in PAPER_VALUES.values()}
     executed = next(iter(executed_notebooks.values())).parent
-    faults = two_values(book_numbers(executed), site_texts(built_site), quoted)
+    numbers = book_numbers(executed, build_book.glued_values)
+    faults = two_values(numbers, site_texts(built_site), quoted)
     assert not faults, "\n".join(faults)
 
 

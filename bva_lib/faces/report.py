@@ -11,6 +11,9 @@ import io
 import math
 
 __all__ = [
+    "SETTING_KEYS",
+    "design_number",
+    "unit_text",
     "design_basis_html",
     "damping_figure",
     "checks_table",
@@ -49,11 +52,11 @@ def design_number(value):
 
 
 SETTING_KEYS = ("rbar_m", "n_eta_per_s")
-"""The absorber's setting among its figures: quantities of the model, written with 4
-significant figures where the hardware has 3 (the precision policy)."""
+"""The keys of the absorber's setting among its figures, quantities of the model that are
+written with 4 significant figures where the hardware has 3 (the precision policy)."""
 
 
-def _unit(unit):
+def unit_text(unit):
     """A unit as a reader reads it: ``m/s^2`` as m/s², ``m2`` and ``m^2`` as m²."""
     return unit.replace("^2", "²").replace("m2", "m²")
 
@@ -205,7 +208,7 @@ def design_basis_html(basis, source_text=None):
             _number(c.value),
             html.escape(c.sense),
             f"{c.limit:.3g}",
-            html.escape(_unit(c.unit)),
+            html.escape(unit_text(c.unit)),
             _verdict(c.passed),
             html.escape(c.load_case),
             html.escape(c.basis),
@@ -229,7 +232,7 @@ def design_basis_html(basis, source_text=None):
                 html.escape(c.name),
                 _number(c.value),
                 f"{c.limit:.3g}",
-                html.escape(_unit(c.unit)),
+                html.escape(unit_text(c.unit)),
                 _verdict(c.passed),
                 html.escape(c.load_case),
             )
@@ -303,7 +306,7 @@ def checks_table(checks):
             c.name,
             _shown(c.value),
             f"{'≤' if c.sense == '<=' else '≥'} {c.limit:.3g}",
-            _unit(c.unit),
+            unit_text(c.unit),
             "**pass**" if c.passed else "**FAIL**",
             c.load_case,
         )
@@ -383,5 +386,5 @@ def quantities_table(values, labels):
     for key, words in labels.items():
         entry = values[key]
         value, unit = entry if isinstance(entry, tuple) else (entry, "")
-        rows.append((words, _shown(value), _unit(unit)))
+        rows.append((words, _shown(value), unit_text(unit)))
     return markdown_table(rows, ["quantity", "value", "unit"], align="lrl")

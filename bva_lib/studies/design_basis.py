@@ -126,6 +126,13 @@ class Check:
     sense: str = "<="
     basis: str = ""
 
+    @property
+    def margin(self):
+        """How far the value stays inside its limit, as a fraction of the limit (negative
+        when the check fails; NaN for a value that is not determined)."""
+        room = self.limit - self.value if self.sense == "<=" else self.value - self.limit
+        return room / self.limit if self.limit else math.nan
+
 
 def _check(name, value, limit, unit, case, sense="<=", basis=""):
     ok = math.isfinite(value) and (value <= limit if sense == "<=" else value >= limit)
