@@ -300,10 +300,11 @@ def execute_notebooks(out_dir, notebooks=None, parameters=None, timeout=CELL_TIM
     quiet : bool
         Do not print each notebook's time.
     jobs : int, optional
-        Notebooks executed at the same time, each in a process and kernel of its own
-        (default: the machine's cores). The notebooks are independent, so what each
-        computes does not depend on ``jobs``; those that took longest in the build
-        that wrote ``out_dir`` start first. With 1, they run one by one in this process.
+        Notebooks executed at the same time (default: the machine's cores), on as many
+        worker processes (:func:`_start_worker`), each notebook in a kernel of its own.
+        The notebooks are independent, so what each computes does not depend on
+        ``jobs``; those that took longest in the build that wrote ``out_dir`` start
+        first. With 1, they run one by one in this process.
     cache : path
         Folder of the build's cache (:mod:`bva_lib.cache`), shared by the notebooks so
         that no result is computed twice; its keys hold the library's code, so a result
