@@ -42,7 +42,7 @@ $(PKG_STAMP): $(ENV_STAMP) pyproject.toml
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps \
 		--no-build-isolation -e .
 	# the compiled integrator and harmonic balance, into Numba's cache
-	$(BIN)/python -c "from bva_lib.solvers.dop853 import compile_now; compile_now()"
+	$(BIN)/python -c "from bva_lib.rolling.response import compile_now; compile_now()"
 	touch $@
 
 venv: $(PKG_STAMP)
@@ -63,12 +63,14 @@ test: $(PKG_STAMP) browser
 
 # The developer loop: the library tests without those marked slow (pyproject.toml) and
 # without the notebook, book, browser and Voila tests. `make test` is still the suite.
+# On both cores (pytest-xdist; none of these tests writes to a shared folder), and with a
+# fifth of the fuzz examples (the `fast` Hypothesis profile, tests/conftest.py).
 FAST_IGNORE := $(addprefix --ignore=tests/,test_notebooks.py test_reference.py test_family_books.py \
 	test_browser.py test_voila.py test_params_build.py test_pdf.py)
 
 test-fast: $(PKG_STAMP)
 	$(BIN)/ruff check $(LINTED)
-	$(BIN)/python -m pytest -m "not slow" $(FAST_IGNORE)
+	$(BIN)/python -m pytest -n 2 --hypothesis-profile=fast -m "not slow" $(FAST_IGNORE)
 
 explore: $(PKG_STAMP)
 	@$(BIN)/python scripts/explore.py --port $(EXPLORE_PORT)

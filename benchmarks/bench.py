@@ -131,7 +131,7 @@ def frequency_response_speed():
 
 def explorer_moves():
     """Processor time per slider move of the explorer, per view and force level, s."""
-    from bva_lib.faces.widgets import Explorer
+    from bva_lib.book.widgets import Explorer
 
     explorer = Explorer()
     force = explorer.sliders["f0"]

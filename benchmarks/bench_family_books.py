@@ -28,7 +28,7 @@ STRUCTURES = [
 
 def execute_all(path):
     """Execute every notebook for the structure file ``path``; per-notebook seconds."""
-    from bva_lib.studies.structure import load_structure
+    from bva_lib.design.structure import load_structure
 
     build_book = load_script("build_book")
     system, _ = load_structure(path)

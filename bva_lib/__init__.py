@@ -6,8 +6,10 @@ equations of motion, the linear amplitude-frequency characteristic, the
 equal-peaks tuning, and one plotting style for the whole book.
 """
 
-from .studies.backbone import ball_free_frequency
-from .studies.linear import (
+from .design.structure import Structure, load_structure, structure_from, system_from
+from .dynamics.contact import normal_reaction, required_friction, tangential_reaction
+from .dynamics.model import accelerations, energy, power, rhs
+from .linear.afc import (
     LinearPeak,
     afc_terms,
     bare_carrier,
@@ -16,50 +18,40 @@ from .studies.linear import (
     linear_peaks,
     linear_response,
 )
-from .studies.optimal import TuningResult, tune
-from .studies.response import (
-    FrequencyResponse,
-    PlaneBand,
-    ResponseExtreme,
-    continuation,
-    frequency_response,
-    out_of_plane_band,
-    response_extreme,
-)
-from .studies.sliding import (
-    SlidingPeakSweep,
-    SlidingSimulation,
-    SlidingSteadyState,
-    simulate_sliding,
-    sliding_peak_sweep,
-    steady_state_sliding,
-)
-from .studies.spatial import (
-    SpatialRun,
-    SpatialSteadyState,
-    simulate_spatial,
-    steady_state_spatial,
-)
-from .studies.steady import (
-    Simulation,
-    SteadyState,
-    SteadyStateSweep,
-    detachment_threshold,
-    simulate,
-    steady_state,
-    steady_state_sweep,
-)
-from .studies.structure import Structure, load_structure, structure_from, system_from
-from .studies.tuning import (
+from .linear.fixed_points import (
     equal_height_curve,
     equal_height_n_eta,
     equal_height_rbar,
     fixed_point_frequencies,
     fixed_point_heights,
 )
-from .system.contact import normal_reaction, required_friction, tangential_reaction
-from .system.model import accelerations, energy, power, rhs
-from .system.params import PAPER, G, Params, is_paper
+from .linear.optimal import TuningResult, tune
+from .rolling.backbone import ball_free_frequency
+from .rolling.response import (
+    FrequencyResponse,
+    ResponseExtreme,
+    continuation,
+    frequency_response,
+    response_extreme,
+)
+from .rolling.steady import Simulation, SteadyState, simulate, steady_state
+from .rolling.thresholds import SteadyStateSweep, detachment_threshold, steady_state_sweep
+from .sliding.sliding import (
+    SlidingSimulation,
+    SlidingSteadyState,
+    simulate_sliding,
+    steady_state_sliding,
+)
+from .sliding.sliding_sweeps import SlidingPeakSweep, sliding_peak_sweep
+from .spatial.plane_band import PlaneBand, out_of_plane_band
+from .spatial.spatial_motion import (
+    SpatialRun,
+    SpatialSteadyState,
+    simulate_spatial,
+    steady_state_spatial,
+)
+from .system.constants import G
+from .system.params import PAPER, Params, is_paper
 
 __all__ = [
     "G",

@@ -2,7 +2,7 @@
 
 import sys
 
-from .faces.cli import main
+from .cli.commands import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -3,6 +3,10 @@ import shutil
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+settings.register_profile("fast", max_examples=20)
+"""``make test-fast``'s profile (``--hypothesis-profile=fast``): a fifth of the examples."""
 
 ROOT = Path(__file__).resolve().parent.parent
 

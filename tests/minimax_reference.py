@@ -1,7 +1,7 @@
 """An independent minimax tuning of the ball absorber, to check the library's against.
 
 Nothing here calls the library: the linear amplitude is solved from the linearised
-equations of motion as printed in :mod:`bva_lib.studies.linear` (carrier x, ball angle
+equations of motion as printed in :mod:`bva_lib.linear.afc` (carrier x, ball angle
 eta, forcing ``f0 sin(omega t)``),
 
     (omega0^2 - (1 + nu) omega^2 + 2 i n_x omega) X + nu rbar omega^2 E = f0

@@ -145,7 +145,7 @@ def start(paper=False, site=False, family=False):
     if site:
         tasks.append((200, "site", build_site, ()))
     if family:
-        from bva_lib.studies.structure import load_structure
+        from bva_lib.design.structure import load_structure
 
         for name in FAMILY_SYSTEMS:
             system, _ = load_structure(FAMILY / f"{name}.yaml")
@@ -169,7 +169,7 @@ def _chapters(name, notebooks):
         if key not in _futures:  # not started (the test was run alone): run it here
             system = None
             if name != "paper":
-                from bva_lib.studies.structure import load_structure
+                from bva_lib.design.structure import load_structure
 
                 system, _ = load_structure(FAMILY / f"{name}.yaml")
             arguments = (notebook, system, LIGHTER.get(notebook.stem) if system else None)

@@ -249,7 +249,7 @@ _RAW_TABLE = re.compile(r"\|\s*:?-{3,}:?\s*\|")
 
 def bare_library_paths(page_html):
     """Library names a page's prose writes as plain code instead of a link to the API
-    reference (``bva_lib.studies.steady.transient_window`` not made a ``{py:func}`` role)."""
+    reference (``bva_lib.rolling.thresholds.transient_window`` not made a ``{py:func}`` role)."""
     start = page_html.find("<main")
     main = page_html[start : page_html.find("</main>")] if start >= 0 else page_html
     main = _NOT_READ.sub(" ", main)
@@ -272,7 +272,7 @@ if __name__ == "__main__":  # python tests/pages.py SITE EXECUTED: what the chec
 
     from conftest import load_script
 
-    from bva_lib.faces.paper import PAPER_VALUES
+    from bva_lib.book.paper import PAPER_VALUES
 
     site, executed = Path(sys.argv[1]), Path(sys.argv[2])
     quoted = {f"{v.value:.{v.decimals}f}" for v in PAPER_VALUES.values()}

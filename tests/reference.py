@@ -6,10 +6,15 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from bva_lib import Params
+from bva_lib import Params, system_from
 
 OTHER = Params(omega0=2.2, nu=0.08, n_x=0.05, f0=0.05 * 9.81, rbar=1.6, n_eta=0.3)
 """A second system, unlike the paper's, for the checks by independent routes."""
+
+DETUNED = system_from(
+    {"omega0": 2.0, "nu": 0.05, "n_x": 0.02, "f0_g": 0.03, "rbar": 1.0, "n_eta": 0.05}
+)
+"""A detuned ball whose second resonance is small (the nonlinear peak's and tuning's tests)."""
 
 
 def _accelerations(t, y, p, omega, sin, cos):

@@ -1,4 +1,4 @@
-"""The damping a ball absorber adds (bva_lib.studies.added_damping): the bare mode's exact
+"""The damping a ball absorber adds (bva_lib.design.added_damping): the bare mode's exact
 peak, the linear limit, an independent dense-grid peak, and the nonlinear model's force."""
 
 import dataclasses
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from bva_lib import PAPER, G, linear_amplitude
-from bva_lib.studies import added_damping
-from bva_lib.studies.nonlinear_tuning import nonlinear_peak
+from bva_lib.design import added_damping
+from bva_lib.design.nonlinear_tuning import nonlinear_peak
 
 
 def bare_peak(force, omega0, zeta):

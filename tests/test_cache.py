@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import bva_lib
-from bva_lib import cache
+from bva_lib.system import cache
 
 calls = []
 
@@ -59,14 +59,15 @@ def test_the_library_hash_follows_its_source(tmp_path):
     import shutil
     from pathlib import Path
 
-    package = Path(cache.__file__).parent
+    package = Path(cache.__file__).parents[1]
     copy = tmp_path / "bva_lib"
     shutil.copytree(package, copy, ignore=shutil.ignore_patterns("__pycache__"))
     assert cache.source_hash(copy) == cache.library_hash()  # paths and contents only
     assert len(cache.library_hash()) == 64
-    (copy / "cache.py").write_text((copy / "cache.py").read_text() + "# changed\n")
+    module = copy / "system" / "cache.py"
+    module.write_text(module.read_text() + "# changed\n")
     assert cache.source_hash(copy) != cache.library_hash()
-    (copy / "cache.py").write_text((package / "cache.py").read_text())
+    module.write_text((package / "system" / "cache.py").read_text())
     (copy / "another.py").write_text("")
     assert cache.source_hash(copy) != cache.library_hash()  # a new module counts too
 
@@ -76,7 +77,7 @@ def test_two_processes_at_once_compute_it_once(folder):
     log = folder / "computed.txt"
     script = textwrap.dedent(f"""
         import time
-        from bva_lib import cache
+        from bva_lib.system import cache
 
         @cache.cached
         def slow(value):
@@ -96,7 +97,7 @@ def test_two_processes_at_once_compute_it_once(folder):
 
 @pytest.mark.slow
 def test_the_nonlinear_optimum_is_kept_but_not_under_a_budget_of_seconds(folder, monkeypatch):
-    from bva_lib.studies import nonlinear_tuning
+    from bva_lib.design import nonlinear_tuning
 
     searches = []
     original = nonlinear_tuning._nonlinear_optimum
@@ -130,7 +131,7 @@ def test_a_build_without_earlier_notebooks_starts_the_longest_of_the_last_bench_
     build_book = _build_book()
     hint = tmp_path / "notebook_seconds.json"
     hint.write_text(json.dumps({"01_model": 14.6, "08_nonlinear_tuning": 75.1}))
-    monkeypatch.setattr(build_book, "NOTEBOOK_SECONDS", hint)
+    monkeypatch.setattr("book_build.workers.NOTEBOOK_SECONDS", hint)  # read by _previous_seconds
     empty = tmp_path / "executed"  # no earlier build here
     assert build_book._previous_seconds(empty, Path("notebooks/08_nonlinear_tuning.ipynb")) == 75.1
     assert build_book._previous_seconds(empty, Path("notebooks/99_new.ipynb")) == float("inf")

@@ -4,7 +4,7 @@ Whatever options a user types (numbers of any size or none, text, empty strings)
 either answers (exit status 0, finite numbers in its JSON, null only where the model says a
 quantity does not exist) or refuses on one line ``bva: error: ...`` with exit status 2:
 never a traceback, never another status. Whatever bytes a structure file holds,
-:func:`bva_lib.studies.structure.load_structure` returns or raises a ValueError naming the
+:func:`bva_lib.design.structure.load_structure` returns or raises a ValueError naming the
 file. The commands are kept cheap (``tune``, ``simulate --steady`` and ``sweep --n 3``),
 so the file runs in well under a minute.
 """
@@ -19,13 +19,23 @@ from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
 from bva_lib import Params
-from bva_lib.faces.cli import main
-from bva_lib.studies.optimal import METHODS
-from bva_lib.studies.structure import load_structure
+from bva_lib.cli import main
+from bva_lib.design.structure import load_structure
+from bva_lib.linear.optimal import METHODS
 from bva_lib.system import inputs
 from bva_lib.system.params import check_ranges
 
 COMPILING = "bva: compiling the model's kernels"
+
+
+def examples(full):
+    """``full`` examples, scaled by the profile's ``max_examples`` against Hypothesis' 100.
+
+    The default profile keeps ``full``; ``make test-fast`` loads the ``fast`` profile
+    (``tests/conftest.py``), a fifth.
+    """
+    return max(1, round(full * settings.default.max_examples / 100))
+
 
 # a little beyond the range of each key, so that values fall on both sides of its edges
 SPANS = {
@@ -230,7 +240,7 @@ def check_answer(argv, status, out, err):
     return document
 
 
-FUZZ = settings(max_examples=400, deadline=None, database=None)
+FUZZ = settings(max_examples=examples(400), deadline=None, database=None)
 
 
 @FUZZ
@@ -261,7 +271,7 @@ def test_tune_answers_or_refuses_on_one_line(structure, method, as_text):
             assert document["absorber"]["tuning"] in METHODS
 
 
-@settings(max_examples=60, deadline=None, database=None)
+@settings(max_examples=examples(60), deadline=None, database=None)
 @given(
     structure=st.sampled_from(STRUCTURES),
     omega=st.one_of(st.floats(min_value=0.0, max_value=15.0).map(repr), number_texts),
@@ -273,7 +283,7 @@ def test_simulate_steady_answers_or_refuses_on_one_line(structure, omega):
         assert document["omega"] == float(omega)
 
 
-@settings(max_examples=60, deadline=None, database=None)
+@settings(max_examples=examples(60), deadline=None, database=None)
 @given(
     structure=st.sampled_from(STRUCTURES),
     n=st.one_of(st.sampled_from(["1", "2", "3"]), number_texts),
@@ -349,7 +359,7 @@ def check_read(path):
 
 
 FILES = settings(
-    max_examples=150,
+    max_examples=examples(150),
     deadline=None,
     database=None,
     suppress_health_check=[HealthCheck.function_scoped_fixture],

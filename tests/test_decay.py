@@ -9,9 +9,9 @@ from reference import OTHER
 from scipy.optimize import minimize_scalar
 
 from bva_lib import PAPER
-from bva_lib.studies import loads
-from bva_lib.studies.decay import free_decay
-from bva_lib.system.model import state_space
+from bva_lib.dynamics.model import state_space
+from bva_lib.loads import spectra as loads
+from bva_lib.rolling.decay import free_decay
 
 
 def _linear_decay(params, x0, t_end):

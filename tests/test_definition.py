@@ -1,6 +1,6 @@
 """One definition of the equations: every solver path reproduces the same accelerations.
 
-The definition is bva_lib.system.model (free_equations, normal_coefficients and the
+The definition is bva_lib.dynamics.model (free_equations, normal_coefficients and the
 rolling closure). Each solver reaches the equations its own way: the fast scalar
 right-hand side of the time integration, the harmonic balance's residual and partial
 derivatives, the Floquet variational generator, the linearisation, and the sliding
@@ -14,14 +14,12 @@ import pytest
 from reference import OTHER
 
 import bva_lib
-import bva_lib.studies.nonlinear_tuning
+import bva_lib.design.nonlinear_tuning
 from bva_lib import PAPER
-from bva_lib.solvers import continuation as continuation_module
-from bva_lib.solvers.floquet import expm_stack
-from bva_lib.solvers.newton import newton
-from bva_lib.studies.response import BallHarmonicBalance
-from bva_lib.system import model
-from bva_lib.system.model import state_space
+from bva_lib.dynamics import model
+from bva_lib.dynamics.model import state_space
+from bva_lib.numerics.newton import newton
+from bva_lib.rolling.response import BallHarmonicBalance
 
 SYSTEMS = [PAPER, OTHER]
 
@@ -93,7 +91,7 @@ def test_floquet_path(params):
     omega = 1.25 * params.omega0
     hb = BallHarmonicBalance(params)
     solved = hb.solve(omega, hb.linear_guess(omega))
-    assert solved.success, solved.message
+    assert solved.ok, solved.message
     t = np.linspace(0, 2 * np.pi / omega, 17)
     a = hb.variational_generator(solved.x, omega)(t)
     (x, eta), (xd, etad), _ = hb.signals(solved.x, omega, omega * t)
@@ -149,21 +147,11 @@ def test_rolling_contact_forces_are_the_definitions():
         assert fast_t / OTHER.g == pytest.approx(tangential[k], rel=1e-12, abs=1e-12)
 
 
-def test_stack_exponential_against_scipy():
-    from scipy.linalg import expm
-
-    rng = np.random.default_rng(5)
-    for scale in (0.01, 0.5, 3.0):
-        a = rng.normal(scale=scale, size=(8, 4, 4))
-        expected = np.array([expm(m) for m in a])
-        np.testing.assert_allclose(expm_stack(a), expected, rtol=1e-12, atol=1e-12)
-
-
 def test_forced_newton_failure_is_reported_as_a_solver_failure():
     # one Newton iteration cannot converge from the linear guess near resonance
     hb = BallHarmonicBalance(PAPER)
     result = hb.solve(1.3, hb.linear_guess(1.3), max_iter=1)
-    assert not result.success and result.status == "max_iter"
+    assert not result.ok and result.status == "max_iter"
     assert "did not converge in 1 iterations" in result.message
     singular = newton(lambda x, jac: (x * 0 + 1.0, np.zeros((1, 1))) if jac else x * 0 + 1.0,
                       [0.0], tol=1e-12)  # fmt: skip
@@ -179,7 +167,7 @@ def test_forced_failure_in_the_frequency_response_is_not_physics():
     assert all("did not converge" in m or "corrector" in m or "no solution" in m
                for m in response.messages)  # fmt: skip
     assert "solver failed" in response.message
-    peak = bva_lib.studies.nonlinear_tuning.nonlinear_peak(
+    peak = bva_lib.design.nonlinear_tuning.nonlinear_peak(
         PAPER, band=(1.15, 1.4), n_omega=6, max_iter=1
     )
     assert peak.status == "solver_failed" and np.isnan(peak.peak)
@@ -193,20 +181,5 @@ def test_leaving_the_domain_is_physics_not_failure():
     assert response.left_domain.any() and not response.solver_failed.any()
     for i in np.flatnonzero(response.left_domain):
         assert "outside the model" in response.messages[i] or "detach" in response.messages[i]
-    peak = bva_lib.studies.nonlinear_tuning.nonlinear_peak(strong, band=(1.25, 1.35), n_omega=3)
+    peak = bva_lib.design.nonlinear_tuning.nonlinear_peak(strong, band=(1.25, 1.35), n_omega=3)
     assert peak.status == "left_domain" and peak.peak == np.inf
-
-
-def test_continuation_stopping_short_is_reported():
-    # a residual whose solution curve ends (z^2 + lam^2 = 1 cannot pass lam = 2)
-    def fun(u, jacobian):
-        r = np.array([u[0] ** 2 + u[1] ** 2 - 1.0])
-        if not jacobian:
-            return r
-        return r, np.array([[2 * u[0], 2 * u[1]]])
-
-    curve = continuation_module.continuation(fun, [1.0], 0.0, 2.0, max_points=400)
-    assert curve.status in ("min_step", "max_points") and not curve.success
-    assert curve.message
-    failed = continuation_module.continuation(fun, [1.0], 3.0, 4.0)
-    assert failed.status == "start_failed" and "no solution" in failed.message

@@ -17,8 +17,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import bva_lib
-from bva_lib.studies.nonlinear_tuning import nonlinear_peak
-from bva_lib.studies.optimal import mean_square_response, peak_amplitude
+from bva_lib.design.nonlinear_tuning import nonlinear_peak
+from bva_lib.linear.optimal import mean_square_response, peak_amplitude
 
 QUICK = settings(max_examples=25, deadline=None, derandomize=True,
                  suppress_health_check=[HealthCheck.too_slow])  # fmt: skip
@@ -90,7 +90,7 @@ def test_tunings_give_a_setting_a_real_absorber_can_have(system, method):
     result = bva_lib.tune(params, method)
     assert math.isfinite(result.rbar) and math.isfinite(result.n_eta) and result.peak > 0
     tuned = bva_lib.system_from({"rbar": result.rbar, "n_eta": result.n_eta}, base=params)
-    bva_lib.studies.structure.check_structure(tuned)
+    bva_lib.design.structure.check_structure(tuned)
 
 
 @pytest.mark.slow
@@ -122,7 +122,7 @@ def test_a_bounded_steady_state_is_finite_or_names_why_not(system):
     params = resolve(system)
     omega2 = bva_lib.fixed_point_frequencies(params)[1]
     state = bva_lib.steady_state(params, omega2, max_periods=200)
-    assert state.status in {"converged", "not_converged", "equator", "detached", "solver_failed"}
+    assert state.status in {"ok", "not_converged", "equator", "detached", "solver_failed"}
     assert state.message
     numbers = (state.x_amplitude, state.eta_amplitude, state.mu_max, state.normal_min)
     if state.valid:
@@ -135,9 +135,10 @@ def test_a_bounded_steady_state_is_finite_or_names_why_not(system):
 @given(structures())
 def test_the_chapters_windows_follow_the_system(system):
     """Frequency bands frame the fixed points and linear peaks; grids resolve the peaks."""
-    from bva_lib.studies.nonlinear_tuning import frequency_grid, peak_widths, resonant_band
-    from bva_lib.studies.steady import decay_time, transient_window
-    from bva_lib.studies.tuning import fixed_point_band
+    from bva_lib.design.nonlinear_peak import peak_widths
+    from bva_lib.design.nonlinear_tuning import frequency_grid, resonant_band
+    from bva_lib.linear.fixed_points import fixed_point_band
+    from bva_lib.rolling.thresholds import decay_time, transient_window
 
     params = resolve(system)
     omega1, omega2 = bva_lib.fixed_point_frequencies(params)

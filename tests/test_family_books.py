@@ -51,7 +51,7 @@ def books():
 
 
 def system_params(name):
-    from bva_lib.studies.structure import load_structure
+    from bva_lib.design.structure import load_structure
 
     return load_structure(FAMILY / f"{name}.yaml")[1]
 
@@ -207,6 +207,6 @@ def test_a_tuning_step_without_a_solution_is_said_in_words(tmp_path):
 
 
 def build_book_system(name):
-    from bva_lib.studies.structure import load_structure
+    from bva_lib.design.structure import load_structure
 
     return load_structure(FAMILY / f"{name}.yaml")[0]

@@ -7,8 +7,8 @@ import unittest.mock
 import numpy as np
 import pytest
 
-from bva_lib.faces import glue as book_glue
-from bva_lib.faces.tables import MarkdownText, markdown_table
+from bva_lib.book import glue as book_glue
+from bva_lib.book.tables import MarkdownText, markdown_table
 
 
 def recorded(module, attribute, call):
@@ -44,7 +44,7 @@ def test_the_output_is_myst_nb_s(value, display):
 
 
 def test_gluing_imports_neither_nbformat_nor_jsonschema():
-    code = ("import sys; from bva_lib.faces.glue import glue; glue('a', 1.0, display=False); "
+    code = ("import sys; from bva_lib.book.glue import glue; glue('a', 1.0, display=False); "
             "print(sorted({'nbformat', 'jsonschema', 'myst_nb'} & set(sys.modules)))")  # fmt: skip
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)  # fmt: skip

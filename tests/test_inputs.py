@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from bva_lib.studies.optimal import METHODS
+from bva_lib.linear.optimal import METHODS
 from bva_lib.system import inputs
 from bva_lib.system.inputs import (
     GROUPS,

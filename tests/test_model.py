@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 from bva_lib import PAPER, Params, accelerations, rhs
-from bva_lib.system.model import scalar_rhs
+from bva_lib.dynamics.model import scalar_rhs
 
 OTHER = Params(omega0=2.3, nu=0.17, n_x=0.07, f0=0.9, rbar=0.8, n_eta=0.4, g=9.80665)
 

@@ -18,8 +18,9 @@ from reference import OTHER
 from scipy.integrate import quad
 
 from bva_lib import PAPER
-from bva_lib.studies import loads, records
-from bva_lib.studies import monte_carlo as mc
+from bva_lib.loads import monte_carlo as mc
+from bva_lib.loads import spectra as loads
+from bva_lib.rolling import records
 
 WIND = loads.DavenportWind(mean_speed=25.0, drag_area=30.0, carrier_mass=2e5)
 FIRM = loads.KanaiTajimi(s0=0.01, omega_g=15.6, zeta_g=0.6)
@@ -123,7 +124,7 @@ def test_standard_error_falls_with_the_number_of_realisations():
 def test_a_realisation_outside_the_model_makes_the_figures_nan():
     storm = loads.DavenportWind(mean_speed=60.0, drag_area=300.0, carrier_mass=2e5)
     run = mc.monte_carlo(PAPER, storm, realisations=2, duration=300.0, seed=1)
-    assert not run.valid and set(run.statuses) <= {"completed", "equator", "detached"}
+    assert not run.valid and set(run.statuses) <= {"ok", "equator", "detached"}
     assert math.isnan(run.mean("x_rms")) and math.isnan(run.standard_error("x_peak"))
 
 

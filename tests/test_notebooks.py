@@ -208,7 +208,7 @@ def test_injected_parameters_run_and_are_collapsed(build_book, tmp_path):
     assert len(injected) == 1 and "hide-cell" in injected[0]["metadata"]["tags"]
     assert '"nu": 0.1' in "".join(injected[0]["source"])
     import bva_lib
-    from bva_lib.studies.optimal import peak_amplitude
+    from bva_lib.linear.optimal import peak_amplitude
 
     # the chapter computed for the injected system: its AFC maximum is that system's
     peak = build_book.glued_values(path)["peak_tuned"]
@@ -304,7 +304,7 @@ def test_paper_figures_are_numbered_captions(built_site, paper_figure, name):
 def test_results_page_lists_every_paper_value_with_glued_numbers(
     built_site, executed_notebooks, build_book
 ):
-    from bva_lib.faces.paper import PAPER_VALUES
+    from bva_lib.book.paper import PAPER_VALUES
 
     source = (ROOT / "book" / "results.md").read_text()
     # the table of printed numbers, its own section before the claims and the errata
@@ -343,7 +343,7 @@ def test_results_page_claims_figures_and_nonlinear_numbers(built_site, executed_
     import numpy as np
 
     import bva_lib
-    from bva_lib.studies.materials import FRICTION_PAIRS
+    from bva_lib.design.materials import FRICTION_PAIRS
 
     html = (built_site / "results.html").read_text()
     article = re.search(r"<article.*?</article>", html, flags=re.S).group(0)  # not the menus
@@ -388,7 +388,7 @@ def test_the_results_page_and_chapter_07_say_where_the_ball_leaves_its_plane(
     import papermill
 
     import bva_lib
-    from bva_lib.studies.nonlinear_tuning import frequency_grid, resonant_band
+    from bva_lib.design.nonlinear_tuning import frequency_grid, resonant_band
 
     defaults = papermill.inspect_notebook(str(ROOT / "notebooks" / "12_spatial_motion.ipynb"))
     spreads = ast.literal_eval(defaults["window_spreads"]["default"])
@@ -605,7 +605,7 @@ def test_each_glued_number_has_one_rounding_on_every_page(
 ):
     from pages import book_numbers, site_texts, two_values
 
-    from bva_lib.faces.paper import PAPER_VALUES
+    from bva_lib.book.paper import PAPER_VALUES
 
     quoted = {f"{v.value:.{v.decimals}f}" for v in PAPER_VALUES.values()}
     executed = next(iter(executed_notebooks.values())).parent

@@ -9,7 +9,7 @@ from scipy.integrate import quad
 from scipy.optimize import minimize
 
 from bva_lib import PAPER, Params, linear_amplitude, linear_response
-from bva_lib.studies.optimal import (
+from bva_lib.linear.optimal import (
     METHODS,
     equivalent_tmd,
     from_tmd,
@@ -65,11 +65,11 @@ def test_minimax_is_a_minimum_on_an_independent_grid(params):
 
 
 def test_minimax_is_found_from_far_starts():
-    from bva_lib.studies.optimal import _optimise, peak_amplitude
+    from bva_lib.linear.optimal import nelder_mead_setting, peak_amplitude
 
     reference = tune(PAPER, "minimax")
     for start in [(2.0, 0.05), (9.0, 0.6), (4.0, 1.0)]:
-        rbar, n_eta = _optimise(PAPER, peak_amplitude, [start])
+        rbar, n_eta = nelder_mead_setting(PAPER, peak_amplitude, [start])
         assert (rbar, n_eta) == pytest.approx((reference.rbar, reference.n_eta), rel=1e-4)
 
 
@@ -148,7 +148,7 @@ LIGHT_BALL = Params(omega0=0.3, nu=0.005, n_x=0.0006, f0=0.00981, rbar=78.5, n_e
 
 
 def test_h2_of_a_light_ball_stops_at_a_stationary_point_without_running_to_the_limit():
-    from bva_lib.studies.optimal import _closed_form, _optimise
+    from bva_lib.linear.optimal import closed_form_setting, nelder_mead_setting
 
     calls = []
 
@@ -156,8 +156,8 @@ def test_h2_of_a_light_ball_stops_at_a_stationary_point_without_running_to_the_l
         calls.append(1)
         return mean_square_response(params)
 
-    start = _closed_form(LIGHT_BALL, "den_hartog")
-    rbar, n_eta = _optimise(LIGHT_BALL, counted, [start])
+    start = closed_form_setting(LIGHT_BALL, "den_hartog")
+    rbar, n_eta = nelder_mead_setting(LIGHT_BALL, counted, [start])
     assert len(calls) < 1000  # the iteration limit alone is 4000 iterations
     value = mean_square_response(dataclasses.replace(LIGHT_BALL, rbar=rbar, n_eta=n_eta))
     for dr, dn in [(1e-3, 0), (-1e-3, 0), (0, 1e-3), (0, -1e-3)]:

@@ -6,13 +6,12 @@ import numpy as np
 import pytest
 
 import bva_lib
-from bva_lib import PAPER, Params, structure_from, system_from
-from bva_lib.faces import cli
-from bva_lib.faces.widgets import SLIDERS, Explorer, slider_unit
-from bva_lib.studies.design import AbsorberDesign, size_absorber
-from bva_lib.studies.optimal import METHODS
-from bva_lib.studies.structure import check_structure, load_structure
-from bva_lib.system import inputs, params, validation
+from bva_lib import PAPER, Params, cli, structure_from, system_from
+from bva_lib.book.widgets import SLIDERS, Explorer, slider_unit
+from bva_lib.design.sizing import AbsorberDesign, size_absorber
+from bva_lib.design.structure import check_structure, load_structure
+from bva_lib.linear.optimal import METHODS
+from bva_lib.system import inputs, params
 from bva_lib.system.params import RANGES, check_ranges, field_info, units
 
 VALID = dict(omega0=1.3, nu=0.05, n_x=0.03, f0=0.2943, rbar=4.559, n_eta=0.18, g=9.81)
@@ -121,7 +120,7 @@ def test_the_design_fields_carry_units():
 
 def test_the_cli_takes_its_units_from_the_fields(capsys):
     assert not hasattr(cli, "UNITS") and not hasattr(cli, "DESIGN_UNITS")
-    line = cli._system_lines(structure_from()).splitlines()[0]
+    line = cli.output.system_lines(structure_from()).splitlines()[0]
     assert line.startswith("system: ")
     for name, unit in units().items():
         if getattr(PAPER, name) is None or name == "n_y":  # a carrier fixed in y: no y values
@@ -131,10 +130,10 @@ def test_the_cli_takes_its_units_from_the_fields(capsys):
     tower = structure_from(
         {"omega0": 1.3, "nu": 0.05, "n_x": 0.03, "f0_g": 0.03, "omega0_y": 1.3, "n_y": 0.03}
     )
-    line = cli._system_lines(tower).splitlines()[0]
+    line = cli.output.system_lines(tower).splitlines()[0]
     assert "omega0_y = 1.3 rad/s" in line and "n_y = 0.03 1/s" in line
     # every key a structure may give is an option, with its unit and description
-    options = {action.dest: action for action in cli._system_options()._actions}
+    options = {action.dest: action for action in cli.options._system_options()._actions}
     for key, (unit, description) in inputs.KEYS.items():
         if key == "tuning":  # a method's name, listed
             assert all(method in options[key].help for method in METHODS)
@@ -285,8 +284,8 @@ def test_the_ranges_hold_on_every_way_to_a_system():
 def test_the_old_entrances_are_gone_from_params():
     for name in ("system_from", "read_params_file", "load_params", "FILE_KEYS"):
         assert not hasattr(params, name), name
-    assert bva_lib.system_from is bva_lib.studies.structure.system_from
-    assert bva_lib.structure_from is bva_lib.studies.structure.structure_from
+    assert bva_lib.system_from is bva_lib.design.structure.system_from
+    assert bva_lib.structure_from is bva_lib.design.structure.structure_from
 
 
 # ---------------------------------------------------------------------------- system_from
@@ -375,91 +374,3 @@ def test_load_structure_names_the_file(tmp_path):
     path.write_text("omega0: 1.3\nnu: 0.1\nn_x: 0.03\nf0_g: 0.5\n", encoding="utf-8")
     with pytest.raises(ValueError, match=r"system.yaml: f0_g = 0.5 is out of range"):
         load_structure(path)
-
-
-# ---------------------------------------------------------------------------- validation
-
-
-@pytest.mark.parametrize("value", [True, False, np.bool_(True)])
-def test_real_refuses_bools(value):
-    with pytest.raises(ValueError, match=r"x must be a real number \(x >= 0\), got"):
-        validation.real("x", value, low=0.0)
-
-
-@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf, np.float64("nan")])
-def test_real_refuses_non_finite(value):
-    with pytest.raises(ValueError, match="x = .* is out of range: need x finite"):
-        validation.real("x", value)
-
-
-@pytest.mark.parametrize("value", ["1.0", None, [1.0], 1j])
-def test_real_refuses_non_numbers(value):
-    with pytest.raises(ValueError, match="x must be a real number"):
-        validation.real("x", value)
-
-
-def test_real_accepts_numpy_and_int_as_float():
-    for value in (np.float32(0.5), np.int64(2), 3, 0.25):
-        result = validation.real("x", value)
-        assert type(result) is float and result == float(value)
-
-
-def test_real_open_and_closed_bounds():
-    assert validation.real("x", 0, low=0.0) == 0.0
-    assert validation.real("x", 1, high=1.0) == 1.0
-    with pytest.raises(ValueError, match=r"x = 0.0 is out of range: need x > 0 m$"):
-        validation.real("x", 0, low=0.0, low_open=True, unit="m")
-    with pytest.raises(ValueError, match=r"need x >= 1 and < 2"):
-        validation.real("x", 2.0, low=1.0, high=2.0, high_open=True)
-    with pytest.raises(ValueError, match=r"need x >= 1 and < 2"):
-        validation.real("x", 0.5, low=1.0, high=2.0, high_open=True)
-    assert validation.real("x", 1.5, low=1.0, high=2.0, low_open=True, high_open=True) == 1.5
-
-
-def test_count_rules():
-    assert validation.count("n", 3) == 3 and type(validation.count("n", np.int64(3))) is int
-    assert validation.count("n", 5, minimum=1, maximum=5) == 5
-    for bad in (True, 3.0, "3", None):
-        with pytest.raises(ValueError, match="n must be an integer >= 0"):
-            validation.count("n", bad)
-    with pytest.raises(ValueError, match=r"n = 0 is out of range: need n >= 1$"):
-        validation.count("n", 0, minimum=1)
-    with pytest.raises(ValueError, match=r"n = 6 is out of range: need n >= 1 and <= 5"):
-        validation.count("n", 6, minimum=1, maximum=5)
-
-
-def test_choice_lists_what_is_allowed():
-    assert validation.choice("method", "h2", ("h2", "minimax")) == "h2"
-    with pytest.raises(ValueError, match="method must be one of h2, minimax; got 'best'"):
-        validation.choice("method", "best", ("h2", "minimax"))
-
-
-def test_frequencies_rules():
-    np.testing.assert_array_equal(validation.frequencies("omega", 1.3), [1.3])
-    np.testing.assert_array_equal(validation.frequencies("omega", [0, 1], allow_zero=True), [0, 1])
-    for bad in ([0.0, 1.0], [], [[1.0, 2.0]], [1.0, math.nan], [True], ["1.0"], -1.0):
-        with pytest.raises(ValueError, match="omega must be a non-empty 1-D array"):
-            validation.frequencies("omega", bad)
-
-
-def test_reals_keeps_the_shape_and_the_rules():
-    array = validation.reals("a", [[0.0, 1.0], [2.0, 3.0]], low=0.0, high=np.pi, high_open=True)
-    assert array.shape == (2, 2) and array.dtype == float
-    assert validation.reals("a", 0.5).ndim == 0
-    for bad in ([0.0, np.pi], [-1.0], [True], "x", [1.0, math.inf]):
-        with pytest.raises(ValueError, match=r"a must hold finite real numbers \(a >= 0"):
-            validation.reals("a", bad, low=0.0, high=np.pi, high_open=True, unit="rad")
-
-
-def test_band_rules():
-    assert validation.band("band", (1, 2.5)) == (1.0, 2.5)
-    assert validation.band("band", np.array([0.5, 0.6])) == (0.5, 0.6)
-    for bad in ((2.0, 1.0), (0.0, 1.0), (1.0, 1.0), (1.0, math.inf), (True, 2.0), (1.0,), 1.0):
-        with pytest.raises(ValueError, match=r"band must be \(low, high\) with 0 < low < high"):
-            validation.band("band", bad)
-
-
-def test_absorber_needs_a_ball():
-    assert validation.absorber("tuning", PAPER) is PAPER
-    with pytest.raises(ValueError, match="tuning needs an absorber: Params.nu must be > 0"):
-        validation.absorber("tuning", dataclasses.replace(PAPER, nu=0.0))

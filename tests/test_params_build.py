@@ -89,7 +89,7 @@ def test_the_default_book_is_untouched_by_a_parameter_build(site):
 
 
 def test_every_system_notebook_receives_the_file_s_system(site):
-    from bva_lib.studies.structure import load_structure
+    from bva_lib.design.structure import load_structure
 
     for path in sorted((site.parent / "executed").glob("*.ipynb")):
         cells = json.loads(path.read_text())["cells"]
@@ -113,7 +113,7 @@ def test_every_system_notebook_receives_the_file_s_system(site):
 
 def test_the_notebooks_derive_the_forcing_frequency_from_the_system(site):
     import bva_lib
-    from bva_lib.studies.structure import load_structure
+    from bva_lib.design.structure import load_structure
 
     omega2 = bva_lib.fixed_point_frequencies(load_structure(SITE)[1].params)[1]
     for name in ("04_friction_time", "06_contact_reaction", "11_sliding"):

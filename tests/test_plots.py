@@ -5,9 +5,8 @@ import matplotlib
 matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
-import pytest  # noqa: E402
 
-from bva_lib.faces import plots  # noqa: E402
+from bva_lib.book import plots
 
 
 def test_shade_intervals_shades_each_stretch_once_with_one_label():
@@ -22,27 +21,8 @@ def test_shade_intervals_shades_each_stretch_once_with_one_label():
     assert spans[0].get_x() == 1.0
 
 
-def test_the_system_diagram_names_every_part_of_the_paper_s_figure_1():
-    import math
-
-    from bva_lib.faces.diagram import system_diagram
-
-    fig = system_diagram(eta=math.radians(30))
-    ax = fig.axes[0]
-    texts = " ".join(t.get_text() for t in ax.texts)
-    parts = ["$M$", "$k$", "$C_x$", "$m$", "$r$", "$R$", r"$\bar R$", r"$\eta$", "$B$"]
-    parts += [r"$\vec n$", "$O$", "$C$", r"$F_0 \sin\omega t$", "$x$", r"$C_\eta$"]
-    for part in parts:
-        assert part in texts, part
-    # the ball touches the cavity: its centre is rbar = R - r from O, at eta from the vertical
-    (ball,) = [p for p in ax.patches if getattr(p, "radius", 0) > 0.2]
-    cx, cy = ball.center
-    assert math.hypot(cx, cy) + ball.radius == pytest.approx(1.0)
-    assert math.degrees(math.atan2(-cx, -cy)) == pytest.approx(30.0)
-
-
 def test_a_family_of_curves_never_looks_alike_in_grey():
-    from bva_lib.faces.plots import family_styles
+    from bva_lib.book.plots import family_styles
 
     looks = family_styles(7)
     pairs = {(look["ls"], look["marker"]) for look in looks}
@@ -53,7 +33,7 @@ def test_a_family_of_curves_never_looks_alike_in_grey():
 
 
 def test_coinciding_curves_are_grouped():
-    from bva_lib.faces.plots import coinciding_groups
+    from bva_lib.book.plots import coinciding_groups
 
     x = np.linspace(0.0, 1.0, 11)
     curves = {"a": 1 + x, "b": (1 + x) * (1 + 1e-4), "c": 2 + x, "d": 1 + x + 0.1}

@@ -19,8 +19,8 @@ from pathlib import Path
 import pytest
 from conftest import ROOT
 
-from bva_lib.studies.structure import structure_from
-from bva_lib.studies.tower_file import tower_from
+from bva_lib.design.structure import structure_from
+from bva_lib.design.tower_file import tower_from
 from bva_lib.system.inputs import check_keys
 
 README = ROOT / "README.md"

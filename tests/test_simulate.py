@@ -15,16 +15,12 @@ from bva_lib import (
     energy,
     linear_amplitude,
     linear_response,
-    normal_reaction,
     power,
-    required_friction,
     rhs,
     simulate,
     steady_state,
     steady_state_sweep,
-    tangential_reaction,
 )
-from bva_lib.studies.steady import _refined_extreme
 
 OMEGA2 = 1.3641441
 STRONG = dataclasses.replace(PAPER, f0=0.1 * 9.81)  # the ball detaches (notebook 06)
@@ -46,7 +42,7 @@ def test_paper_friction_at_omega2(paper_steady):
 
 @pytest.mark.parametrize(
     ("params", "omega"),
-    # below, at and above the resonances (the brute-force runs of test_periodic.py, kept)
+    # below, at and above the resonances (the brute-force runs of test_response.py, kept)
     [(PAPER, 1.1), (PAPER, OMEGA2), (OTHER, 2.5)],
 )
 @pytest.mark.slow
@@ -61,7 +57,7 @@ def test_steady_state_agrees_with_brute_force(params, omega):
 
 @pytest.mark.slow
 def test_sweep_is_the_steady_states_and_matches_brute_force():
-    omega = np.array([1.8, 2.15, 2.5])  # those of test_periodic.py: its brute-force runs are kept
+    omega = np.array([1.8, 2.15, 2.5])  # those of test_response.py: its brute-force runs are kept
     sweep = steady_state_sweep(OTHER, omega)
     assert sweep.valid.all() and sweep.converged.all()
     for i, w in enumerate(omega):
@@ -90,20 +86,6 @@ def test_small_force_matches_linear_afc(omega):
     x_amp, eta_amp = linear_response(tiny, omega)
     assert s.x_amplitude == pytest.approx(abs(x_amp), rel=1e-6)
     assert s.eta_amplitude == pytest.approx(abs(eta_amp), rel=1e-6)
-
-
-def test_extremes_are_refined_across_the_period_boundary():
-    # a peak 0.3 sample before the start of the sampled period, 16 samples
-    period, n = 2 * math.pi, 16
-    t = np.linspace(0.0, period, n + 1)
-    shift = -0.3 * period / n
-
-    def signal(s):
-        return math.cos(s - shift)
-
-    values = np.array([signal(s) for s in t])
-    assert _refined_extreme(signal, t, values, +1) == pytest.approx(1.0, abs=1e-10)
-    assert _refined_extreme(signal, t, values, -1) == pytest.approx(-1.0, abs=1e-10)
 
 
 def test_steady_state_does_not_depend_on_integrator_tolerance():
@@ -160,18 +142,6 @@ def test_contact_force_from_newtons_law(params):
     )
     mu_newton = np.abs(tangential[inner]) / normal[inner]
     np.testing.assert_allclose(mu_newton, run.mu[inner], atol=1e-5)
-
-
-def test_contact_functions_directly():
-    p = PAPER
-    # ball at rest at the bottom of a resting cavity: full weight, no friction needed
-    assert normal_reaction(p, 0.0, 0.0, 0.0) == pytest.approx(1.0)
-    assert required_friction(p, 0.0, 0.0, 0.0) == 0.0
-    assert tangential_reaction(p, 0.0, 0.0, 0.0, 0.0) == 0.0
-    # a state with a non-positive normal reaction has no friction number
-    assert math.isnan(required_friction(p, 1.2, 0.0, -20.0))
-    ratio = required_friction(p, np.array([0.1, 1.2]), np.array([0.2, 0.0]), np.array([0.5, -20]))
-    assert np.isfinite(ratio[0]) and np.isnan(ratio[1])
 
 
 def detachment_time_by_solve_ivp(params, omega):
@@ -255,11 +225,6 @@ def test_bad_steady_state_options(kwargs, match):
 def test_bad_samples_per_period(value):
     with pytest.raises(ValueError, match="samples_per_period"):
         simulate(PAPER, 1.3, 10.0, samples_per_period=value)
-
-
-def test_no_friction_number_outside_the_cavity():
-    assert math.isnan(required_friction(PAPER, 2.0, 0.0, 0.1))
-    assert math.isnan(required_friction(PAPER, -3.0, 0.1, 0.0))
 
 
 @pytest.mark.slow

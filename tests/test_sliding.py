@@ -9,7 +9,7 @@ from reference import OTHER
 from scipy.integrate import simpson
 
 from bva_lib import PAPER, Params, steady_state
-from bva_lib.studies.sliding import (
+from bva_lib.sliding.sliding import (
     simulate_sliding,
     sliding_energy,
     sliding_power,

@@ -19,11 +19,11 @@ from reference import OTHER
 from scipy.signal import lsim
 
 from bva_lib import PAPER
-from bva_lib.solvers import dop853
-from bva_lib.studies import earthquake, records
-from bva_lib.studies.loads import KanaiTajimi
-from bva_lib.studies.sliding import sliding_response_to
-from bva_lib.system import kernels
+from bva_lib.compiled import dop853, kernels
+from bva_lib.loads import earthquake
+from bva_lib.loads.spectra import KanaiTajimi
+from bva_lib.rolling import records
+from bva_lib.sliding.sliding import sliding_response_to
 
 SYSTEMS = [PAPER, OTHER]
 SOIL = KanaiTajimi.with_rms(1.0, 15.6, 0.6)
@@ -84,7 +84,7 @@ def test_the_contact_obeys_coulombs_law(params):
 
 
 def test_segments_keep_the_record_grid_and_rolling_keeps_its_constraint():
-    from bva_lib.studies import sliding
+    from bva_lib.sliding import sliding
 
     params = PAPER
     record = quake(params, 3.0)

@@ -8,7 +8,7 @@ from conftest import ROOT
 from minimax_reference import minimax, peak
 
 import bva_lib
-from bva_lib.studies.structure import (
+from bva_lib.design.structure import (
     DEFAULT_TUNING,
     STRUCTURE_RANGES,
     Structure,
@@ -71,7 +71,7 @@ def test_the_paper_s_absorber_only_without_a_structure(empty):
     assert structure.origin == "paper" and structure.reference is None
     assert structure.message.startswith("The absorber is the paper's (section V)")
     assert "4.559 m" in structure.message
-    assert structure.peak == pytest.approx(bva_lib.studies.optimal.peak_amplitude(bva_lib.PAPER))
+    assert structure.peak == pytest.approx(bva_lib.linear.optimal.peak_amplitude(bva_lib.PAPER))
 
 
 def test_the_paper_s_own_structure_given_gets_its_absorber_tuned():
@@ -82,7 +82,7 @@ def test_the_paper_s_own_structure_given_gets_its_absorber_tuned():
     assert structure.origin == "tuned" and structure.tuning == "minimax"
     assert structure.params != bva_lib.PAPER
     assert_minimax(structure.params, described | {"f0": 0.03 * 9.81})
-    assert structure.peak < bva_lib.studies.optimal.peak_amplitude(bva_lib.PAPER)
+    assert structure.peak < bva_lib.linear.optimal.peak_amplitude(bva_lib.PAPER)
 
 
 def test_a_structure_is_a_mapping():

@@ -1,4 +1,4 @@
-"""The book's one table helper, bva_lib.faces.tables.markdown_table."""
+"""The book's one table helper, bva_lib.book.tables.markdown_table."""
 
 import math
 import re
@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import bva_lib.faces
-from bva_lib.faces.tables import MarkdownTable, markdown_table
+import bva_lib.book
+from bva_lib.book.tables import MarkdownTable, markdown_table
 
 
 def lines(table):
@@ -26,7 +26,7 @@ def test_markdown_text_and_notebook_display_are_the_same():
 
 @pytest.mark.parametrize("module", ["tables", "paper"])
 def test_no_jupyter_import_in_the_faces_that_make_tables(module):
-    source = (Path(bva_lib.faces.__file__).parent / f"{module}.py").read_text()
+    source = (Path(bva_lib.book.__file__).parent / f"{module}.py").read_text()
     imports = [line for line in source.splitlines() if re.match(r"\s*(import|from) ", line)]
     assert not [line for line in imports if re.search(r"IPython|myst_nb|jupyter", line)]
 
@@ -92,30 +92,8 @@ def test_bad_input(kwargs, message):
         markdown_table(**kwargs)
 
 
-def test_comparison_table_uses_the_helper():
-    from bva_lib.faces.paper import compare, comparison_table, glue_items
-
-    comparisons = [compare("omega1", 1.1654005), compare("reduction", 3.66)]
-    table = comparison_table(comparisons)
-    assert isinstance(table, MarkdownTable)
-    assert lines(table)[1] == "|---|---|---:|---:|---:|:---:|"
-    assert lines(table)[2].startswith(
-        "| fixed frequency $\\omega_1$ | Sec. V, (5.1) | 1.1654 rad/s |"
-    )
-    assert lines(table)[3].endswith("| **no** |")
-    items = dict(glue_items(comparisons))
-    assert items["paper_omega1"] == pytest.approx(1.1654005)
-    assert items["paper_omega1_agrees"] == "yes" and items["paper_reduction_agrees"] == "no"
-    assert items["paper_reduction_diff"] == pytest.approx((3.66 - 3.5) / 3.5)
-    assert list(dict(glue_items(comparisons[:1], prefix="nonlinear"))) == [
-        "nonlinear_omega1",
-        "nonlinear_omega1_diff",
-        "nonlinear_omega1_agrees",
-    ]
-
-
 def test_status_line_is_markdown_text_with_full_sentences():
-    from bva_lib.faces.tables import status_line
+    from bva_lib.book.tables import status_line
 
     line = status_line("The run from rest", "integrated to 200 s", "converged after 40 periods.")
     assert line._repr_markdown_() == (
@@ -128,7 +106,7 @@ def test_status_line_is_markdown_text_with_full_sentences():
 
 
 def test_a_library_sentence_is_typeset_for_the_page():
-    from bva_lib.faces.tables import MarkdownText, typeset
+    from bva_lib.book.tables import MarkdownText, typeset
 
     message = bva_lib.structure_from({}).message
     shown = typeset(message)

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from bva_lib.studies import tower as tw
-from bva_lib.studies.loads import DavenportWind
+from bva_lib.loads import tower as tw
+from bva_lib.loads.spectra import DavenportWind
 
 BETA = tw.CANTILEVER_ROOT
 
@@ -225,7 +225,7 @@ def test_a_tower_wind_takes_the_acceptance_at_each_frequency():
     import pickle
 
     from bva_lib import PAPER
-    from bva_lib.studies.loads import wind_force_spectrum, wind_variances
+    from bva_lib.loads.spectra import wind_force_spectrum, wind_variances
 
     height, width, speed = 150.0, 8.0, 24.0
     flat = uniform(height, width, mode_exponent=1e-12)  # a uniform influence, no profile

@@ -1,4 +1,4 @@
-"""Tower files (bva_lib.studies.tower_file): the examples read, the wall's mass by hand,
+"""Tower files (bva_lib.design.tower_file): the examples read, the wall's mass by hand,
 and every refusal naming the file and the key."""
 
 import copy
@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from bva_lib.studies import tower_file
-from bva_lib.studies.tower_file import read_tower, tower_from
+from bva_lib.design import tower_file
+from bva_lib.design.tower_file import read_tower, tower_from
 
 ROOT = Path(__file__).resolve().parent.parent
 TOWERS = ROOT / "examples" / "towers"

@@ -1,4 +1,4 @@
-"""EN 1991-1-4 Annex E vortex shedding (bva_lib.studies.vortex) against the standard's
+"""EN 1991-1-4 Annex E vortex shedding (bva_lib.loads.vortex) against the standard's
 formulas worked by hand here, the Annex's table corners, and a published worked case."""
 
 import math
@@ -6,7 +6,7 @@ import math
 import pytest
 from scipy.optimize import brentq
 
-from bva_lib.studies import vortex
+from bva_lib.loads import vortex
 
 # A published worked case (a steel chimney): b, n, St, l, m_e, delta, rho
 B, N, ST, L, M_E, DELTA, RHO = 1.0, 1.2, 0.18, 30.0, 250.0, 0.012, 1.25

@@ -10,7 +10,7 @@ The notation follows the paper, equations (4.13)-(4.14):
 ``n_eta``   absorber damping, C_eta/(2m), 1/s
 ``g``       gravitational acceleration, m/s^2
 
-and, for the spatial model (:mod:`bva_lib.system.spatial`), a carrier that moves along y:
+and, for the spatial model (:mod:`bva_lib.dynamics.spatial_model`), a carrier that moves along y:
 
 ``omega0_y``  natural frequency of the carrier along y, rad/s (None, the default: the
 paper's carrier, which does not move along y)
@@ -24,11 +24,12 @@ import math
 from typing import NamedTuple
 
 from . import validation
+from .constants import ROLLING_INERTIA, G
+from .equivalent import ball_damping_ratio, ball_frequency
 
 __all__ = [
     "Params",
     "PAPER",
-    "G",
     "FieldInfo",
     "RANGES",
     "check_ranges",
@@ -36,10 +37,9 @@ __all__ = [
     "field_info",
     "units",
     "is_paper",
+    "carrier_moves_in_y",
+    "force_direction",
 ]
-
-G = 9.81
-"""Gravitational acceleration used by the paper, m/s^2."""
 
 
 # ---------------------------------------------------------------------------- field metadata
@@ -101,8 +101,13 @@ def quantity(unit, description, *, low=None, low_open=False, optional=False, **f
     **field_options
         Passed on to :func:`dataclasses.field` (``default``, ...).
     """
-    metadata = {"unit": unit, "description": description, "low": low, "low_open": low_open,
-                "optional": optional}  # fmt: skip
+    metadata = {
+        "unit": unit,
+        "description": description,
+        "low": low,
+        "low_open": low_open,
+        "optional": optional,
+    }
     return dataclasses.field(metadata=metadata, **field_options)
 
 
@@ -149,14 +154,18 @@ RANGES = {
     "nu": (0.001, 0.3, "", "nu", "the mass ratio m/M"),
     "damping_ratio": (1e-4, 0.2, "", "n_x/omega0", "the carrier's damping ratio"),
     "force_g": (0.0, 0.3, "", "f0/g", "the force per carrier weight"),
-    "tuning_ratio": (0.2, 5.0, "", "omega_abs/omega0",
-                     "the ball's frequency sqrt(g/(1.4 rbar)) over the carrier's"),
-    "absorber_damping": (1e-4, 1.0, "", "n_eta/(1.4 omega_abs)",
-                         "the absorber's damping ratio"),
+    "tuning_ratio": (
+        0.2,
+        5.0,
+        "",
+        "omega_abs/omega0",
+        "the ball's frequency sqrt(g/(1.4 rbar)) over the carrier's",
+    ),
+    "absorber_damping": (1e-4, 1.0, "", "n_eta/(1.4 omega_abs)", "the absorber's damping ratio"),
     "g": (9.7, 9.9, "m/s^2", "g", "the gravitational acceleration"),
     "omega0_y": (0.05, 50.0, "rad/s", "omega0_y", "the carrier's natural frequency along y"),
     "damping_ratio_y": (0.0, 0.2, "", "n_y/omega0_y", "the carrier's damping ratio along y"),
-}  # fmt: skip
+}
 """The values a real structure with a ball absorber can have, by quantity:
 (low, high, unit, symbol, description). Wherever a structure comes in (the command
 line's options, a structure file, a notebook's ``system``, :func:`bva_lib.system_from`,
@@ -178,14 +187,14 @@ ZERO_ALLOWED = {
 
 def _ranged_values(p):
     """The quantities of :data:`RANGES` for the system ``p``, by name."""
-    omega_abs = math.sqrt(p.g / (1.4 * p.rbar))
+    omega_abs = ball_frequency(p.rbar, p.g)
     values = {
         "omega0": p.omega0,
         "nu": p.nu,
         "damping_ratio": p.n_x / p.omega0,
         "force_g": p.f0 / p.g,
         "tuning_ratio": omega_abs / p.omega0,
-        "absorber_damping": p.n_eta / (1.4 * omega_abs),
+        "absorber_damping": ball_damping_ratio(p.n_eta, omega_abs),
         "g": p.g,
     }
     if p.omega0_y is not None:
@@ -196,18 +205,20 @@ def _ranged_values(p):
 
 def _in_own_units(key, p, low, high):
     """The range of a ratio in the units of the field a user gives, for the message."""
-    omega_abs = math.sqrt(p.g / (1.4 * p.rbar))
+    omega_abs = ball_frequency(p.rbar, p.g)
     if key == "damping_ratio":
         return f", that is {low * p.omega0:.3g} <= n_x <= {high * p.omega0:.3g} 1/s"
     if key == "force_g":
         return f", that is f0 <= {high * p.g:.4g} m/s^2"
     if key == "tuning_ratio":
-        r_high = p.g / (1.4 * (low * p.omega0) ** 2)
-        r_low = p.g / (1.4 * (high * p.omega0) ** 2)
+        r_high = p.g / (ROLLING_INERTIA * (low * p.omega0) ** 2)
+        r_low = p.g / (ROLLING_INERTIA * (high * p.omega0) ** 2)
         return f", that is {r_low:.3g} m <= rbar <= {r_high:.3g} m for this omega0"
     if key == "absorber_damping":
-        return (f", that is {low * 1.4 * omega_abs:.3g} <= n_eta <= {high * 1.4 * omega_abs:.3g}"
-                " 1/s for this rbar")  # fmt: skip
+        return (
+            f", that is {low * 1.4 * omega_abs:.3g} <= n_eta <= {high * 1.4 * omega_abs:.3g}"
+            " 1/s for this rbar"
+        )
     if key == "damping_ratio_y":
         return f", that is n_y <= {high * p.omega0_y:.3g} 1/s"
     return ""
@@ -275,7 +286,7 @@ class Params:
     omega0_y : float or None, optional
         Natural frequency of the carrier along y, rad/s; > 0. Default None: the paper's
         carrier, which moves along x only. Only the spatial model (ball out of its
-        plane, :mod:`bva_lib.system.spatial`) reads it; an axisymmetric tower has
+        plane, :mod:`bva_lib.dynamics.spatial_model`) reads it; an axisymmetric tower has
         ``omega0_y = omega0`` and ``n_y = n_x``.
     n_y : float, optional
         Carrier damping along y, C_y/(2M), 1/s; >= 0. Default 0; read only when
@@ -296,9 +307,13 @@ class Params:
     n_eta: float = quantity("1/s", "absorber damping C_eta/(2m)", low=0.0)
     g: float = quantity("m/s^2", "gravitational acceleration", low=0.0, low_open=True, default=G)
     omega0_y: float | None = quantity(
-        "rad/s", "carrier frequency along y (none: fixed in y)", low=0.0, low_open=True,
-        optional=True, default=None,
-    )  # fmt: skip
+        "rad/s",
+        "carrier frequency along y (none: fixed in y)",
+        low=0.0,
+        low_open=True,
+        optional=True,
+        default=None,
+    )
     n_y: float = quantity("1/s", "carrier damping along y C_y/(2M)", low=0.0, default=0.0)
 
     def __post_init__(self):
@@ -308,7 +323,7 @@ class Params:
     @property
     def omega_abs(self):
         """Small-oscillation frequency of the ball in a fixed cavity, sqrt(g/(1.4 rbar)), rad/s."""
-        return math.sqrt(self.g / (1.4 * self.rbar))
+        return ball_frequency(self.rbar, self.g)
 
     def as_dict(self):
         """The fields as a plain ``dict`` (for papermill parameters, JSON, tables)."""
@@ -327,3 +342,20 @@ def is_paper(params):
     so a reader cannot switch those checks off by mistyping a default.
     """
     return params == PAPER
+
+
+def carrier_moves_in_y(params):
+    """True when the system gives the carrier a y-motion (``omega0_y`` set)."""
+    return getattr(params, "omega0_y", None) is not None
+
+
+def force_direction(direction):
+    """The unit force direction (cos a, sin a) for ``direction`` a, rad from the x-axis.
+
+    Raises
+    ------
+    ValueError
+        For a direction that is not a finite number.
+    """
+    angle = validation.real("direction", direction, unit="rad")
+    return math.cos(angle), math.sin(angle)
