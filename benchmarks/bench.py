@@ -58,7 +58,7 @@ TARGETS = {
     "params_rebuild_s": 60.0,  # `make book PARAMS=...`, quiet
     "explorer_s": 0.3,  # per slider move, every view, every force
     "frequency_response_speedup": 300.0,  # against brute force, at the same agreement
-    "site_mb": 15.5,  # the budget of tests/test_browser.py (SITE_BUDGET)
+    "site_mb": 16.5,  # the budget of tests/test_browser.py (SITE_BUDGET)
 }
 
 

@@ -88,9 +88,10 @@ def test_the_site_names_no_outside_script(built_site):
     assert not offenders
 
 
-# bytes: the built site, pages, pictures and vendored files (15.05 MB with the design basis's
-# five modules in the library reference and chapter 14 rewritten around it)
-SITE_BUDGET = 15_500_000
+# bytes: the built site, pages, pictures and vendored files (16.09 MB with the library
+# reference at one page per module of the layout by topic: 74 pages, 3.0 MB; 15.05 MB before,
+# with 40)
+SITE_BUDGET = 16_500_000
 
 
 def test_the_site_weighs_at_most_its_budget_and_draws_icons_from_the_font(built_site, browser):

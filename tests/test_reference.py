@@ -16,7 +16,20 @@ import bva_lib
 
 ROOT = Path(__file__).resolve().parent.parent
 SITE = ROOT / "_build" / "html"
-LAYERS = ("system", "solvers", "studies", "faces")
+LAYERS = (
+    "system",
+    "numerics",
+    "compiled",
+    "dynamics",
+    "linear",
+    "rolling",
+    "sliding",
+    "spatial",
+    "loads",
+    "design",
+    "book",
+    "cli",
+)
 
 
 @pytest.fixture(scope="module")

@@ -36,18 +36,24 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; }
 
 def design_number(value):
     """A load or design quantity as the design basis writes it: 3 significant figures (the
-    book's precision policy; the loads are known no better), trailing zeros kept, and
-    thousands separated from 10,000 on (1.53e6 kg as ``1,530,000``); NaN as ``–``.
+    book's precision policy; the loads are known no better), trailing zeros kept, whole
+    numbers from 1,000 on, and thousands separated from 10,000 on (1.53e6 kg as
+    ``1,530,000``); NaN as ``–``.
 
     Examples
     --------
     >>> design_number(0.35323), design_number(0.5), design_number(1530000.0)
     ('0.353', '0.500', '1,530,000')
+    >>> design_number(9876.5), design_number(999.7)
+    ('9880', '1000')
     """
     if not math.isfinite(value):
         return "–"
-    if abs(value) >= 1e4:
-        return f"{float(f'{value:.3g}'):,.0f}"
+    rounded = float(f"{value:.3g}")
+    if abs(rounded) >= 1e4:
+        return f"{rounded:,.0f}"
+    if abs(rounded) >= 1e3:
+        return f"{rounded:.0f}"
     return f"{value:#.3g}".rstrip(".")
 
 

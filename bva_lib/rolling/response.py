@@ -1,14 +1,11 @@
-"""Periodic steady states of the ball absorber computed directly, and its frequency response.
+"""The frequency response of the rolling ball, followed along its periodic orbits.
 
-The study layer over the generic solvers: :class:`~bva_lib.rolling.orbits.BallHarmonicBalance`
-gives the harmonic balance (:mod:`bva_lib.numerics.harmonic_balance`) the ball's residual and
-partial derivatives from the one definition in :mod:`bva_lib.dynamics.model`, starts it from the
-linear response, and describes an orbit (amplitudes, the friction needed for rolling, the normal
-reaction, Floquet stability by :mod:`bva_lib.numerics.floquet`). :func:`branch` follows the
-periodic orbits in omega by pseudo-arclength continuation (:mod:`bva_lib.numerics.continuation`),
-and :func:`frequency_response` reads the response reached from rest off that curve, frequency by
-frequency, saying why a frequency has no numbers: the ball left the model's domain, or a solver
-failed.
+:func:`branch` follows the periodic orbits of the ball's harmonic balance
+(:class:`~bva_lib.rolling.orbits.BallHarmonicBalance`) in omega by pseudo-arclength
+continuation (:mod:`bva_lib.numerics.continuation`), and :func:`frequency_response` reads the
+response reached from rest off that curve, frequency by frequency, saying why a frequency has
+no numbers: the ball left the model's domain, or a solver failed. :func:`response_extreme`
+refines a largest or smallest value between the frequencies.
 """
 
 import dataclasses
