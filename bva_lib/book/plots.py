@@ -9,6 +9,8 @@ import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ..linear.optimal import METHOD_NAMES
+
 __all__ = [
     "COLORS",
     "BOOK_STYLE",
@@ -21,6 +23,10 @@ __all__ = [
     "family_styles",
     "label_curve",
     "coinciding_groups",
+    "METHOD_LOOKS",
+    "methods_figure",
+    "mark_peaks_above",
+    "with_and_without",
 ]
 
 COLORS = {
@@ -212,3 +218,108 @@ def coinciding_groups(curves, rtol=2e-3):
         else:
             groups.append([name])
     return groups
+
+
+METHOD_LOOKS = {
+    "graphical": ("-", "o", "C0"),
+    "minimax": ("--", "s", "C1"),
+    "h2": ("-.", "^", "C2"),
+    "den_hartog": (":", "D", "C3"),
+    "nishihara_asami": ("-", "v", "C4"),
+    "ioi_ikeda": ((0, (5, 1.5, 1, 1.5, 1, 1.5)), "x", "C5"),  # dash-dot-dot
+}
+"""A line style, a marker and a colour for each tuning method of
+:data:`bva_lib.linear.optimal.METHODS`, readable in grey print."""
+
+
+def methods_figure(x, curves, xlabel):
+    """Each tuning method's peak (top panel) and its ratio to the minimax one (below).
+
+    Methods whose peaks coincide (:func:`coinciding_groups`) share one line and one legend
+    entry; the markers are staggered along x so that lines on top of each other stay told
+    apart.
+
+    Parameters
+    ----------
+    x : array_like
+        The abscissa of every curve.
+    curves : dict of str to ndarray
+        The peak carrier amplitude, m, of each method (a key of :data:`METHOD_LOOKS`) at x.
+    xlabel : str
+        The abscissa's label, with its unit.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, (ax, ax_ratio) = plt.subplots(
+        2, 1, sharex=True, figsize=(7.0, 6.0), gridspec_kw={"height_ratios": [3, 2]}
+    )
+    reference = "minimax" if "minimax" in curves else next(iter(curves))
+    groups = coinciding_groups(curves)
+    every = max(1, len(x) // 10)
+    for k, group in enumerate(groups):
+        style, marker, color = METHOD_LOOKS[group[0]]
+        look = dict(
+            ls=style,
+            marker=marker,
+            color=color,
+            ms=6,
+            mfc="none",
+            lw=1.2,
+            markevery=(k * every // len(groups), every),
+        )
+        peaks = curves[group[0]]
+        ax.plot(x, peaks, label=" = ".join(METHOD_NAMES[m] for m in group), **look)
+        ax_ratio.plot(x, peaks / curves[reference], **look)
+    ax.set_ylabel("peak carrier amplitude (m)")
+    ax_ratio.set_ylabel(f"peak / {METHOD_NAMES[reference]} peak (-)")
+    ax_ratio.set_xlabel(xlabel)
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), frameon=False, fontsize=9, ncol=2)
+    return fig
+
+
+def mark_peaks_above(ax, peaks, top, label="peak above the axes"):
+    """Mark at the top edge of the axes each maximum that rises above them.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    peaks : sequence of (float, color)
+        The abscissa of each maximum above ``top`` and the colour of its curve.
+    top : float
+        The axes' upper limit, where the markers sit.
+    label : str
+        The legend entry of the markers (given to the first only).
+    """
+    for k, (x, color) in enumerate(peaks):
+        ax.plot(
+            [x],
+            [top],
+            "^",
+            color=color,
+            ms=7,
+            clip_on=False,
+            zorder=5,
+            label=label if k == 0 else None,
+        )
+
+
+def with_and_without(ax, with_ball, without):
+    """The carrier's displacement in time without the ball (dashed) and with it (nonlinear).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    with_ball, without : object
+        Responses with the attributes ``t`` (s) and ``x`` (m), such as
+        :class:`bva_lib.rolling.records.Response`.
+    """
+    ax.plot(without.t, without.x, "--", color=COLORS["bare"], lw=1.2, label="without the ball")
+    ax.plot(
+        with_ball.t,
+        with_ball.x,
+        color=COLORS["absorber"],
+        lw=1.2,
+        label="with the ball, nonlinear",
+    )

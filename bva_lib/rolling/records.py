@@ -23,7 +23,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.signal import lsim
 
 from ..compiled import kernels
 from ..compiled.integrate import FAILED, integrate
@@ -368,6 +367,8 @@ def linear_response_to(params, record, *, tail=None):
     load = ground_load(params) if record.kind == GROUND else LOAD
     a, b = state_space(params, load=load)
     value = record.at(t)
+    from scipy.signal import lsim  # here: importing scipy.signal costs 0.4 s at start-up
+
     _, _, y = lsim((a, b, np.eye(4), np.zeros((4, 1))), value, t, interp=True)
     y = y.T
     absolute = (a @ y)[2] + b[2, 0] * value + (value if record.kind == GROUND else 0.0)
