@@ -71,8 +71,11 @@ def machine():
     cpu = platform.processor() or "unknown CPU"
     try:
         with open("/proc/cpuinfo") as info:
-            names = [line.split(":", 1)[1].strip() for line in info if line.startswith("model")
-                     and "name" in line]  # fmt: skip
+            names = [
+                line.split(":", 1)[1].strip()
+                for line in info
+                if line.startswith("model") and "name" in line
+            ]
         cpu = f"{names[0]} ({len(names)} logical cores)" if names else cpu
     except OSError:
         pass
@@ -99,8 +102,7 @@ def frequency_response_speed():
         response = bva_lib.frequency_response(params, omega)
         runs.append(time.perf_counter() - started)
     started = time.perf_counter()
-    brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11, compiled=False)
-             for w in omega]  # fmt: skip
+    brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11, compiled=False) for w in omega]
     brute_s = (time.perf_counter() - started) / omega.size
     started = time.perf_counter()
     compiled = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11) for w in omega]
@@ -123,7 +125,7 @@ def frequency_response_speed():
                     - 1
                 )
             )
-        ),  # fmt: skip
+        ),
         "largest_relative_difference_x": float(np.max(np.abs(response.x_amplitude / x - 1))),
         "largest_relative_difference_mu": float(np.max(np.abs(response.mu_max / mu - 1))),
     }
@@ -173,8 +175,12 @@ def notebooks_and_site(folder):
     index = build_book.build_site(source, Path(folder) / "html")
     build_s = time.perf_counter() - started
     size = sum(p.stat().st_size for p in index.parent.rglob("*") if p.is_file())
-    return {"notebooks_wall_s": wall, "chapters": per_chapter, "book_build_s": build_s,
-            "site_mb": size / 1e6}  # fmt: skip
+    return {
+        "notebooks_wall_s": wall,
+        "chapters": per_chapter,
+        "book_build_s": build_s,
+        "site_mb": size / 1e6,
+    }
 
 
 def params_rebuild(folder, reuse):
@@ -249,18 +255,22 @@ def main(argv=None):
     print(f"machine: {result['machine']}")
     print(f"reference: {reference:.2f} s (first {first:.2f}, last {last:.2f})")
     fr = result["frequency_response"]
-    print(f"frequency_response: {fr['harmonic_balance_ms_per_frequency']:.2f} ms per frequency, "
-          f"{fr['speedup']:.0f} times brute force on solve_ivp "
-          f"({fr['brute_force_ms_per_frequency']:.1f} ms), "
-          f"{fr['speedup_over_compiled_brute_force']:.1f} times brute force compiled "
-          f"({fr['compiled_brute_force_ms_per_frequency']:.2f} ms)")  # fmt: skip
+    print(
+        f"frequency_response: {fr['harmonic_balance_ms_per_frequency']:.2f} ms per frequency, "
+        f"{fr['speedup']:.0f} times brute force on solve_ivp "
+        f"({fr['brute_force_ms_per_frequency']:.1f} ms), "
+        f"{fr['speedup_over_compiled_brute_force']:.1f} times brute force compiled "
+        f"({fr['compiled_brute_force_ms_per_frequency']:.2f} ms)"
+    )
     for name, seconds in result["explorer_s"].items():
         print(f"explorer, {name}: {seconds:.3f} s")
     for name, times in result["chapters"].items():
         cpu_text = "?" if times["cpu_s"] is None else f"{times['cpu_s']:.1f}"
         print(f"{name:24s} {times['wall_s']:6.1f} s wall, {cpu_text} s CPU")
-    print(f"notebooks in all: {result['notebooks_wall_s']:.1f} s; book build "
-          f"{result['book_build_s']:.1f} s; site {result['site_mb']:.1f} MB")  # fmt: skip
+    print(
+        f"notebooks in all: {result['notebooks_wall_s']:.1f} s; book build "
+        f"{result['book_build_s']:.1f} s; site {result['site_mb']:.1f} MB"
+    )
     if "params_rebuild_s" in result:
         print(
             f"PARAMS rebuild (tall tower): {result['params_rebuild_s']:.1f} s, against "

@@ -53,8 +53,10 @@ def main():
     wall = time.perf_counter() - started
     for name, times in results.items():
         slowest = max(times, key=times.get)
-        print(f"{name:22s} {sum(times.values()):7.1f} s in all, slowest {slowest} "
-              f"{times[slowest]:.1f} s")  # fmt: skip
+        print(
+            f"{name:22s} {sum(times.values()):7.1f} s in all, slowest {slowest} "
+            f"{times[slowest]:.1f} s"
+        )
     total = sum(sum(t.values()) for t in results.values())
     print(f"wall time {wall:.1f} s for {len(results)} structures (sum of runs {total:.1f} s)")
     out = ROOT / "_build" / "bench" / "family_books.json"

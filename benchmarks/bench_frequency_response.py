@@ -62,8 +62,7 @@ def main():
     check_cost = min(runs) / min(planar_only)
 
     start = time.perf_counter()
-    brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11, compiled=False)
-             for w in omega]  # fmt: skip
+    brute = [bva_lib.steady_state(params, w, rtol=1e-9, atol=1e-11, compiled=False) for w in omega]
     brute_time = (time.perf_counter() - start) / omega.size
 
     x_brute = np.array([s.x_amplitude for s in brute])
@@ -71,17 +70,23 @@ def main():
     dx = np.max(np.abs(response.x_amplitude / x_brute - 1))
     dmu = np.max(np.abs(response.mu_max / mu_brute - 1))
     periods = np.array([s.periods for s in brute])
-    print(f"brute force (steady_state, DOP853 rtol 1e-9): {brute_time * 1e3:8.2f} ms per frequency"
-          f" ({periods.min()}-{periods.max()} periods from rest)")  # fmt: skip
-    print(f"harmonic balance (frequency_response):        {new_time * 1e3:8.2f} ms per frequency"
-          f" (best of {len(runs)} runs)")  # fmt: skip
+    print(
+        f"brute force (steady_state, DOP853 rtol 1e-9): {brute_time * 1e3:8.2f} ms per frequency"
+        f" ({periods.min()}-{periods.max()} periods from rest)"
+    )
+    print(
+        f"harmonic balance (frequency_response):        {new_time * 1e3:8.2f} ms per frequency"
+        f" (best of {len(runs)} runs)"
+    )
     print(f"ratio: {brute_time / new_time:.0f} times faster per frequency")
     print(f"largest relative difference: x_amplitude {dx:.1e}, mu_max {dmu:.1e}")
     ok = brute_time / new_time >= 100 and dx < 1e-4 and dmu < 1e-4
     print("target (>= 100 times faster, agreement within 1e-4):", "met" if ok else "NOT met")
-    print(f"planar-stability check: {check_cost:.2f} times the time without it "
-          f"({min(planar_only) / omega.size * 1e3:.2f} ms per frequency without; target <= 1.5: "
-          f"{'met' if check_cost <= 1.5 else 'NOT met'})")  # fmt: skip
+    print(
+        f"planar-stability check: {check_cost:.2f} times the time without it "
+        f"({min(planar_only) / omega.size * 1e3:.2f} ms per frequency without; target <= 1.5: "
+        f"{'met' if check_cost <= 1.5 else 'NOT met'})"
+    )
 
 
 if __name__ == "__main__":

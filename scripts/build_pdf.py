@@ -26,9 +26,16 @@ import build_book  # noqa: E402 (the book's own build script, beside this one)
 
 PDF = ROOT / "_build" / "pdf" / "book.pdf"
 CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                 "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync"]  # fmt: skip
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 FOOTER = (
     '<div style="font-size:8px;width:100%;text-align:center;color:#555">'
     '<span class="title"></span> — page <span class="pageNumber"></span> of '
@@ -56,9 +63,19 @@ def single_page(source_dir, out_dir):
     """Build the book as one HTML page in ``out_dir``; returns the page."""
     build_book._vendor_assets().vendor(source_dir)
     toc = Path(source_dir).resolve() / "_toc.yml"
-    command = [str(Path(sys.executable).parent / "jupyter-book"), "build", str(source_dir),
-               "--builder", "singlehtml", "--config", str(build_book.CONFIG), "--toc",
-               str(toc), "--path-output", str(out_dir)]  # fmt: skip
+    command = [
+        str(Path(sys.executable).parent / "jupyter-book"),
+        "build",
+        str(source_dir),
+        "--builder",
+        "singlehtml",
+        "--config",
+        str(build_book.CONFIG),
+        "--toc",
+        str(toc),
+        "--path-output",
+        str(out_dir),
+    ]
     result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, check=False)
     if result.returncode != 0:
         sys.stderr.write(result.stdout[-20000:] + result.stderr[-20000:])
@@ -88,8 +105,9 @@ def print_pdf(page, pdf):
     try:
         url = f"http://127.0.0.1:{server.server_address[1]}/{page.name}"
         with sync_playwright() as playwright:
-            browser = playwright.chromium.launch(executable_path=CHROMIUM, headless=True,
-                                                 args=CHROMIUM_ARGS)  # fmt: skip
+            browser = playwright.chromium.launch(
+                executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS
+            )
             try:
                 view = browser.new_page()
                 view.route(re.compile(r"^(?!http://127\.0\.0\.1)"), lambda route: route.abort())
@@ -102,11 +120,15 @@ def print_pdf(page, pdf):
                 view.add_style_tag(content=PRINT_CSS)
                 view.emulate_media(media="print")
                 pdf.parent.mkdir(parents=True, exist_ok=True)
-                view.pdf(path=str(pdf), format="A4", print_background=True,
-                         display_header_footer=True, header_template="<span></span>",
-                         footer_template=FOOTER,
-                         margin={"top": "15mm", "bottom": "18mm", "left": "14mm",
-                                 "right": "14mm"})  # fmt: skip
+                view.pdf(
+                    path=str(pdf),
+                    format="A4",
+                    print_background=True,
+                    display_header_footer=True,
+                    header_template="<span></span>",
+                    footer_template=FOOTER,
+                    margin={"top": "15mm", "bottom": "18mm", "left": "14mm", "right": "14mm"},
+                )
             finally:
                 browser.close()
     finally:

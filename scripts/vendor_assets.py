@@ -108,7 +108,7 @@ PACKAGES = (
             "*.ttf",
             "*.eot",
             "*.woff",
-        ),  # fmt: skip
+        ),
     ),
 )
 

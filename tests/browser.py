@@ -223,7 +223,9 @@ def inspect_page(page, log, url, screenshot=None, timeout_ms=60_000):
     problems += [f"raw output shown ({kind})" for kind in state["rawOutputs"]]
     bars = PROGRESS_BAR.findall(state["allText"])
     problems += [f"progress bar in the text: {m!r}" for m in bars]
-    problems += [f"traceback or warning in the text: {m!r}"
-                 for m in set(TRACEBACK.findall(state["allText"]))]  # fmt: skip
+    problems += [
+        f"traceback or warning in the text: {m!r}"
+        for m in set(TRACEBACK.findall(state["allText"]))
+    ]
     problems += [f"figure without a numbered caption: {f}" for f in state["unnumberedFigures"]]
     return problems, state

@@ -8,8 +8,18 @@ from bva_lib.cli import main
 ONE = ("--omega0", "1.131", "--nu", "0.02", "--n-x", "0.009", "--f0-g", "0.002")
 ONE_VALUES = {"omega0": 1.131, "nu": 0.02, "n_x": 0.009, "f0": 0.002 * 9.81}
 # the paper's structure with the paper's absorber, given
-PAPER_GIVEN = ("--omega0", "1.3", "--nu", "0.05", "--n-x", "0.03", "--rbar", "4.559",
-               "--n-eta", "0.18")  # fmt: skip
+PAPER_GIVEN = (
+    "--omega0",
+    "1.3",
+    "--nu",
+    "0.05",
+    "--n-x",
+    "0.03",
+    "--rbar",
+    "4.559",
+    "--n-eta",
+    "0.18",
+)
 
 
 def run_json(capsys, *argv):

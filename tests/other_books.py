@@ -76,8 +76,9 @@ def build_site():
     """
     target = Path(tempfile.mkdtemp(prefix="bva-site-"))
     build_book = load_script("build_book")
-    index = build_book.build_for_parameters(SITE, target=target, chapter_parameters=LIGHTER,
-                                            jobs=1)  # fmt: skip
+    index = build_book.build_for_parameters(
+        SITE, target=target, chapter_parameters=LIGHTER, jobs=1
+    )
     return index.parent
 
 
@@ -94,9 +95,12 @@ def execute_chapter(notebook, system=None, parameters=None, prefix="bva-"):
     folder = Path(tempfile.mkdtemp(prefix=f"{prefix}{notebook.stem}-"))
     try:
         (path,) = build_book.execute_notebooks(
-            folder / "executed", notebooks=[notebook], parameters=given | (parameters or {}),
-            quiet=True, jobs=1,
-        )  # fmt: skip
+            folder / "executed",
+            notebooks=[notebook],
+            parameters=given | (parameters or {}),
+            quiet=True,
+            jobs=1,
+        )
     except build_book.NotebookFailed as error:
         return None, str(error)
     return path, None

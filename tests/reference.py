@@ -55,9 +55,14 @@ def brute_force(params, omega, periods, samples=4000, y0=(0, 0, 0, 0)):
 
     period = 2 * math.pi / omega
     solution = solve_ivp(
-        rhs, (0, periods * period), list(y0), method="DOP853", rtol=1e-11, atol=1e-13,
+        rhs,
+        (0, periods * period),
+        list(y0),
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-13,
         dense_output=True,
-    )  # fmt: skip
+    )
     t = (periods - 1) * period + np.linspace(0, period, samples)
     y = solution.sol(t)
     x_dd, eta_dd = _accelerations(t, y, params, omega, np.sin, np.cos)

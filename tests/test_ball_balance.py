@@ -9,10 +9,16 @@ import bva_lib
 from bva_lib import PAPER
 
 
-@pytest.mark.parametrize(("params", "changes", "max_iter"),
-                         [(PAPER, None, 10), (OTHER, None, 10),
-                          (PAPER, {"f0_g": 0.05, "n_eta": 0.05}, 10), (PAPER, None, 2)],
-                         ids=["paper", "other", "folded", "min-step"])  # fmt: skip
+@pytest.mark.parametrize(
+    ("params", "changes", "max_iter"),
+    [
+        (PAPER, None, 10),
+        (OTHER, None, 10),
+        (PAPER, {"f0_g": 0.05, "n_eta": 0.05}, 10),
+        (PAPER, None, 2),
+    ],
+    ids=["paper", "other", "folded", "min-step"],
+)
 def test_the_compiled_continuation_takes_the_python_loop_s_steps(params, changes, max_iter):
     # the same points, tangents and ending as the loop in Python, through folds (a lightly
     # damped ball at a large force) and where the corrector fails down to the smallest step
@@ -26,8 +32,7 @@ def test_the_compiled_continuation_takes_the_python_loop_s_steps(params, changes
     low, high = 0.7 * params.omega0, 1.4 * params.omega0
     least = 1e-2 if max_iter == 2 else 1e-5  # the smallest step
     fast = branch(hb, low, high, describe=False, max_iter=max_iter, min_step=least)
-    slow = branch(hb, low, high, describe=False, max_iter=max_iter, min_step=least,
-                  compiled=False)  # fmt: skip
+    slow = branch(hb, low, high, describe=False, max_iter=max_iter, min_step=least, compiled=False)
     assert fast.status == slow.status and fast.message == slow.message
     assert len(fast.omega) == len(slow.omega) > (0 if max_iter == 2 else 5)
     np.testing.assert_allclose(fast.omega, slow.omega, rtol=1e-11, atol=0)

@@ -189,7 +189,7 @@ def _broken_copy(built_site, tmp_path, page, old, new):
         "traceback",
         "stderr",
         "unnumbered-figure",
-    ],  # fmt: skip
+    ],
 )
 def test_the_checks_catch_a_broken_page(built_site, browser, tmp_path, old, new, expected):
     page_name = "executed/02_linear_afc.html"
@@ -248,16 +248,23 @@ def test_code_inputs_are_collapsed_where_intended(built_site, browser):
 
 
 def _content_pages(built_site):
-    return [p for p in sorted(built_site.glob("**/*.html"))
-            if not p.relative_to(built_site).as_posix().startswith("_")]  # fmt: skip
+    return [
+        p
+        for p in sorted(built_site.glob("**/*.html"))
+        if not p.relative_to(built_site).as_posix().startswith("_")
+    ]
 
 
 def test_every_citation_resolves_to_a_dated_reference(built_site):
     """Each citation links to an entry of the references page; no entry lacks its year."""
     references = (built_site / "references.html").read_text("utf-8")
-    entries = dict(re.findall(
-        r'<div class="citation" id="([^"]+)" role="doc-biblioentry">(.*?)</div>', references, re.S
-    ))  # fmt: skip
+    entries = dict(
+        re.findall(
+            r'<div class="citation" id="([^"]+)" role="doc-biblioentry">(.*?)</div>',
+            references,
+            re.S,
+        )
+    )
     assert len(entries) >= 10
     undated = [key for key, text in entries.items() if "n.d." in text]
     assert not undated, f"references without a date: {undated}"

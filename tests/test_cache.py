@@ -88,8 +88,10 @@ def test_two_processes_at_once_compute_it_once(folder):
 
         print(slow(41))
     """)
-    runs = [subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
-            for _ in range(2)]  # fmt: skip
+    runs = [
+        subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+        for _ in range(2)
+    ]
     outputs = [run.communicate(timeout=60)[0].strip() for run in runs]
     assert outputs == ["42", "42"]
     assert log.read_text().splitlines() == ["computed"]
@@ -136,6 +138,7 @@ def test_a_build_without_earlier_notebooks_starts_the_longest_of_the_last_bench_
     assert build_book._previous_seconds(empty, Path("notebooks/08_nonlinear_tuning.ipynb")) == 75.1
     assert build_book._previous_seconds(empty, Path("notebooks/99_new.ipynb")) == float("inf")
     empty.mkdir()
-    (empty / "01_model.ipynb").write_text(json.dumps({"metadata": {"papermill": {
-        "duration": 3.0}}}))  # fmt: skip
+    (empty / "01_model.ipynb").write_text(
+        json.dumps({"metadata": {"papermill": {"duration": 3.0}}})
+    )
     assert build_book._previous_seconds(empty, Path("notebooks/01_model.ipynb")) == 3.0

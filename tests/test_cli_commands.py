@@ -45,8 +45,7 @@ def test_tune_minimax_json(capsys):
     assert result["peak"] < 1.030  # below the paper's graphical optimum, 1.0298 m
     assert 4.4 < result["rbar"] < 4.7 and 0.1 < result["n_eta"] < 0.3
     assert result["mean_square"] > 0
-    assert document["units"] == {"rbar": "m", "n_eta": "1/s", "peak": "m",
-                                 "mean_square": "s^3"}  # fmt: skip
+    assert document["units"] == {"rbar": "m", "n_eta": "1/s", "peak": "m", "mean_square": "s^3"}
 
 
 def test_tune_all_methods_and_table(capsys):
@@ -155,8 +154,20 @@ def test_design_with_a_wind_and_an_earthquake_load_case(capsys):
     from bva_lib.loads import spectra as loads
     from bva_lib.rolling import records
 
-    document = run_json(capsys, "design", "--mass", "2e5", "--wind-speed", "30", "--drag-area",
-                        "30", "--record", "Kobe", "--pga", "2.5")  # fmt: skip
+    document = run_json(
+        capsys,
+        "design",
+        "--mass",
+        "2e5",
+        "--wind-speed",
+        "30",
+        "--drag-area",
+        "30",
+        "--record",
+        "Kobe",
+        "--pga",
+        "2.5",
+    )
     wind, quake = document["wind"], document["earthquake"]
     variances = loads.wind_variances(PAPER, loads.DavenportWind(30.0, 30.0, 2e5))
     assert wind["RMS x with the ball"] == pytest.approx(math.sqrt(variances["x"]), rel=1e-12)
@@ -174,15 +185,36 @@ def test_design_with_a_wind_and_an_earthquake_load_case(capsys):
 
 KINDS = [
     (ONE, ONE_VALUES),
-    (("--omega0", "6", "--nu", "0.005", "--n-x", "0.012", "--f0-g", "0.001"),
-     {"omega0": 6.0, "nu": 0.005, "n_x": 0.012, "f0": 0.001 * 9.81}),
-    (("--omega0", "0.3", "--nu", "0.15", "--damping-ratio", "0.05", "--f0-g", "0.08"),
-     {"omega0": 0.3, "nu": 0.15, "n_x": 0.015, "f0": 0.08 * 9.81}),
-    (("--frequency-hz", "0.5", "--nu", "0.08", "--log-decrement", "0.1", "--force-n", "3e4",
-      "--g", "9.8"),
-     {"omega0": math.pi, "nu": 0.08, "f0": 0.03, "g": 9.8,
-      "n_x": math.pi * 0.1 / math.sqrt(4 * math.pi**2 + 0.01)}),
-]  # fmt: skip
+    (
+        ("--omega0", "6", "--nu", "0.005", "--n-x", "0.012", "--f0-g", "0.001"),
+        {"omega0": 6.0, "nu": 0.005, "n_x": 0.012, "f0": 0.001 * 9.81},
+    ),
+    (
+        ("--omega0", "0.3", "--nu", "0.15", "--damping-ratio", "0.05", "--f0-g", "0.08"),
+        {"omega0": 0.3, "nu": 0.15, "n_x": 0.015, "f0": 0.08 * 9.81},
+    ),
+    (
+        (
+            "--frequency-hz",
+            "0.5",
+            "--nu",
+            "0.08",
+            "--log-decrement",
+            "0.1",
+            "--force-n",
+            "3e4",
+            "--g",
+            "9.8",
+        ),
+        {
+            "omega0": math.pi,
+            "nu": 0.08,
+            "f0": 0.03,
+            "g": 9.8,
+            "n_x": math.pi * 0.1 / math.sqrt(4 * math.pi**2 + 0.01),
+        },
+    ),
+]
 KIND_IDS = ["a building", "stiff and light", "slow and heavy", "engineers' units"]
 
 
@@ -220,8 +252,10 @@ def test_the_building_s_ball_is_about_five_point_seven_metres(capsys):
 def test_design_with_a_file_tunes_the_absorber_for_the_structure(
     capsys, tmp_path, options, expected
 ):
-    text = "".join(f"{options[i][2:].replace('-', '_')}: {options[i + 1]}\n"
-                   for i in range(0, len(options), 2))  # fmt: skip
+    text = "".join(
+        f"{options[i][2:].replace('-', '_')}: {options[i + 1]}\n"
+        for i in range(0, len(options), 2)
+    )
     path = write(tmp_path, text + "modal_mass_kg: 1e6\n")
     document = run_json(capsys, "design", "--params", path)
     assert_tuned_for(document, expected)
@@ -235,8 +269,9 @@ def test_design_with_a_file_and_overrides_tunes_for_the_final_structure(capsys, 
     assert alone["absorber"]["tuning"] == "h2" and alone["params"]["nu"] == 0.05
     # ... the options change the structure and ask for the default tuning: it is done for
     # the final structure, not for the file's
-    document = run_json(capsys, "design", "--mass", "1e6", "--params", path, "--nu", "0.02",
-                        "--tuning", "minimax")  # fmt: skip
+    document = run_json(
+        capsys, "design", "--mass", "1e6", "--params", path, "--nu", "0.02", "--tuning", "minimax"
+    )
     assert_tuned_for(document, ONE_VALUES)
     # without a tuning in the file, an override alone retunes
     plain = write(tmp_path, "omega0: 1.131\nnu: 0.05\nn_x: 0.009\nf0_g: 0.002\n", "plain.yaml")
@@ -267,11 +302,18 @@ def test_a_given_absorber_is_kept_and_compared_with_the_tuned_one(capsys, tmp_pa
         f"is {change:.3g} % above that of the absorber the minimax method tunes"
         in (absorber["message"])
     )
-    assert set(absorber["units"]) == {"rbar", "n_eta", "linear_peak", "tuned_rbar",
-                                      "tuned_n_eta", "tuned_peak"}  # fmt: skip
+    assert set(absorber["units"]) == {
+        "rbar",
+        "n_eta",
+        "linear_peak",
+        "tuned_rbar",
+        "tuned_n_eta",
+        "tuned_peak",
+    }
     # the same from a file, and in the text output
-    path = write(tmp_path, "omega0: 1.131\nnu: 0.02\nn_x: 0.009\nf0_g: 0.002\nrbar: 5\n"
-                 "n_eta: 0.1\n")  # fmt: skip
+    path = write(
+        tmp_path, "omega0: 1.131\nnu: 0.02\nn_x: 0.009\nf0_g: 0.002\nrbar: 5\nn_eta: 0.1\n"
+    )
     assert run_json(capsys, "design", "--mass", "1e6", "--params", path) == document
     lines = run_text(capsys, "tune", "--params", path).splitlines()
     assert lines[0].startswith("system: omega0 = 1.131 rad/s") and "rbar = 5 m" in lines[0]
@@ -280,13 +322,17 @@ def test_a_given_absorber_is_kept_and_compared_with_the_tuned_one(capsys, tmp_pa
 
 
 def test_the_paper_s_absorber_appears_only_without_a_structure(capsys, tmp_path):
-    for argv in (("tune",), ("design", "--mass", "2e5"),
-                 ("tune", "--params", write(tmp_path, "modal_mass_kg: 2e5\n"))):  # fmt: skip
+    for argv in (
+        ("tune",),
+        ("design", "--mass", "2e5"),
+        ("tune", "--params", write(tmp_path, "modal_mass_kg: 2e5\n")),
+    ):
         absorber = run_json(capsys, *argv)["absorber"]
         assert absorber["origin"] == "paper" and absorber["rbar"] == PAPER.rbar
     # the paper's structure given: its absorber is tuned, not the paper's
-    document = run_json(capsys, "tune", "--omega0", "1.3", "--nu", "0.05", "--n-x", "0.03",
-                        "--f0-g", "0.03")  # fmt: skip
+    document = run_json(
+        capsys, "tune", "--omega0", "1.3", "--nu", "0.05", "--n-x", "0.03", "--f0-g", "0.03"
+    )
     assert document["absorber"]["origin"] == "tuned"
     assert document["params"]["rbar"] != PAPER.rbar
     # a partial structure is no structure: refused, not completed by the paper's values
@@ -332,8 +378,10 @@ BAD_COMMANDS = [
 
 @pytest.mark.slow
 def test_bad_input_to_the_program_fails_fast_with_one_line(tmp_path):
-    files = {"ok": write(tmp_path, STRUCTURE, "ok.yaml"),
-             "typo": write(tmp_path, STRUCTURE.replace("nu", "mu"), "typo.yaml")}  # fmt: skip
+    files = {
+        "ok": write(tmp_path, STRUCTURE, "ok.yaml"),
+        "typo": write(tmp_path, STRUCTURE.replace("nu", "mu"), "typo.yaml"),
+    }
     (tmp_path / "binary.yaml").write_bytes(bytes(range(256)))
     files["binary"] = str(tmp_path / "binary.yaml")
     for command in BAD_COMMANDS:

@@ -62,16 +62,67 @@ SPANS = {
 STRUCTURES = [
     (),
     ("--omega0", "1.131", "--nu", "0.02", "--n-x", "0.009", "--f0-g", "0.002"),
-    ("--frequency-hz", "0.5", "--nu", "0.08", "--damping-ratio", "0.02", "--force-n", "3e4",
-     "--mass", "1e6"),
+    (
+        "--frequency-hz",
+        "0.5",
+        "--nu",
+        "0.08",
+        "--damping-ratio",
+        "0.02",
+        "--force-n",
+        "3e4",
+        "--mass",
+        "1e6",
+    ),
     ("--omega0", "6", "--nu", "0.005", "--log-decrement", "0.05", "--f0", "0.01"),
-    ("--omega0", "0.3", "--nu", "0.15", "--n-x", "0.015", "--f0-g", "0.08", "--rbar", "100",
-     "--n-eta", "0.07"),
-]  # fmt: skip
+    (
+        "--omega0",
+        "0.3",
+        "--nu",
+        "0.15",
+        "--n-x",
+        "0.015",
+        "--f0-g",
+        "0.08",
+        "--rbar",
+        "100",
+        "--n-eta",
+        "0.07",
+    ),
+]
 
-ODD_TEXTS = ["", " ", "nan", "-nan", "inf", "-inf", "1e309", "-1e309", "1e-320", "0", "-0",
-             "0x10", "1_000", "1,3", " 1.3 ", "٣", "1e", "e1", "--", "-", "--json", "None",
-             "null", "true", "minimax", "all", "1/0", "1j", "+1.", ".5"]  # fmt: skip
+ODD_TEXTS = [
+    "",
+    " ",
+    "nan",
+    "-nan",
+    "inf",
+    "-inf",
+    "1e309",
+    "-1e309",
+    "1e-320",
+    "0",
+    "-0",
+    "0x10",
+    "1_000",
+    "1,3",
+    " 1.3 ",
+    "٣",
+    "1e",
+    "e1",
+    "--",
+    "-",
+    "--json",
+    "None",
+    "null",
+    "true",
+    "minimax",
+    "all",
+    "1/0",
+    "1j",
+    "+1.",
+    ".5",
+]
 
 number_texts = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
@@ -190,11 +241,17 @@ def allowed_nulls(document):
     if document["command"] == "simulate":
         allowed.add(".t_event")  # no event: the ball stayed inside the model's domain
         if document["detached"] or not document["converged"]:
-            allowed |= {f".{key}" for key in ("x_amplitude", "eta_amplitude", "mu_max",
-                                              "normal_min")}  # fmt: skip
+            allowed |= {
+                f".{key}" for key in ("x_amplitude", "eta_amplitude", "mu_max", "normal_min")
+            }
     if document["command"] == "sweep":
-        columns = ("x_amplitude", "eta_amplitude", "mu_max", "normal_min",
-                   "out_of_plane_multiplier")  # fmt: skip
+        columns = (
+            "x_amplitude",
+            "eta_amplitude",
+            "mu_max",
+            "normal_min",
+            "out_of_plane_multiplier",
+        )
         for index, valid in enumerate(document["valid"]):
             if not valid:  # no periodic orbit inside the model's domain there
                 allowed |= {f".{column}[{index}]" for column in columns}
@@ -289,7 +346,7 @@ def test_simulate_steady_answers_or_refuses_on_one_line(structure, omega):
     n=st.one_of(st.sampled_from(["1", "2", "3"]), number_texts),
     band=st.lists(
         st.one_of(st.floats(min_value=0.0, max_value=15.0).map(repr), number_texts), max_size=2
-    ),  # fmt: skip
+    ),
 )
 def test_sweep_answers_or_refuses_on_one_line(structure, n, band):
     try:
@@ -315,12 +372,42 @@ KEY_TEXTS = st.one_of(
 VALUE_TEXTS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
     st.floats(min_value=0.0, max_value=1.0).map(repr),
-    st.sampled_from(["null", "~", "", "true", "no", '"0.1"', "'x'", "[0.1]", "[0.1", "{a: 1}",
-                     "&a 1", "*a", "!!float 1", "!!str 1", "!!python/name:os.system", "|\n  x",
-                     ">", "- 1", "1e-3", "0x1F", "0o17", "1:30", ".inf", "2001-01-01", "@",
-                     "%YAML 1.1", "minimax", "h2", "best", "\t1"]),
+    st.sampled_from(
+        [
+            "null",
+            "~",
+            "",
+            "true",
+            "no",
+            '"0.1"',
+            "'x'",
+            "[0.1]",
+            "[0.1",
+            "{a: 1}",
+            "&a 1",
+            "*a",
+            "!!float 1",
+            "!!str 1",
+            "!!python/name:os.system",
+            "|\n  x",
+            ">",
+            "- 1",
+            "1e-3",
+            "0x1F",
+            "0o17",
+            "1:30",
+            ".inf",
+            "2001-01-01",
+            "@",
+            "%YAML 1.1",
+            "minimax",
+            "h2",
+            "best",
+            "\t1",
+        ]
+    ),
     st.text(max_size=8),
-)  # fmt: skip
+)
 
 
 @st.composite
@@ -337,7 +424,7 @@ def yaml_like(draw):
     for key, value, indent in draw(
         st.lists(
             st.tuples(KEY_TEXTS, VALUE_TEXTS, st.sampled_from(["", "", "  ", "- "])), max_size=3
-        )  # fmt: skip
+        )
     ):
         lines.append(f"{indent}{key}: {value}\n")
     if draw(st.integers(0, 4)) == 0:

@@ -53,8 +53,18 @@ def test_options_override_the_file(capsys, tmp_path):
     assert document["params"]["n_x"] == 0.025
     assert document["ball_mass"] == pytest.approx(70.0)
     # the file's damping in 1/s replaced by a ratio, the file's force in g by one in N
-    document = run_json(capsys, "design", "--params", path, "--damping-ratio", "0.02",
-                        "--force-n", "100", "--mass", "1e3")  # fmt: skip
+    document = run_json(
+        capsys,
+        "design",
+        "--params",
+        path,
+        "--damping-ratio",
+        "0.02",
+        "--force-n",
+        "100",
+        "--mass",
+        "1e3",
+    )
     assert document["params"]["n_x"] == pytest.approx(0.026)
     assert document["params"]["f0"] == pytest.approx(0.1)
 
@@ -74,8 +84,20 @@ def test_a_force_in_g_stays_a_fraction_of_g_when_g_changes(capsys, tmp_path):
     params = run_json(capsys, "tune", "--params", per_mass, "--g", "9.78")["params"]
     assert params["g"] == 9.78 and params["f0"] == 0.4
     # nor does one in newtons
-    options = ("--omega0", "1", "--nu", "0.02", "--n-x", "0.01", "--force-n", "4000",
-               "--mass", "2e5", "--g", "9.78")  # fmt: skip
+    options = (
+        "--omega0",
+        "1",
+        "--nu",
+        "0.02",
+        "--n-x",
+        "0.01",
+        "--force-n",
+        "4000",
+        "--mass",
+        "2e5",
+        "--g",
+        "9.78",
+    )
     assert run_json(capsys, "tune", *options)["params"]["f0"] == pytest.approx(0.02)
 
 
@@ -87,13 +109,45 @@ def test_a_force_in_newtons_takes_the_file_s_modal_mass(capsys, tmp_path):
 
 def test_engineers_units_as_options(capsys):
     omega0 = 2 * math.pi * 0.2
-    in_rad = run_json(capsys, "tune", "--omega0", repr(omega0), "--nu", "0.03",
-                      "--n-x", repr(0.01 * omega0), "--f0", "0.002")  # fmt: skip
-    in_hz = run_json(capsys, "tune", "--frequency-hz", "0.2", "--nu", "0.03", "--damping-ratio",
-                     "0.01", "--force-n", "4e3", "--modal-mass-kg", "2e6")  # fmt: skip
+    in_rad = run_json(
+        capsys,
+        "tune",
+        "--omega0",
+        repr(omega0),
+        "--nu",
+        "0.03",
+        "--n-x",
+        repr(0.01 * omega0),
+        "--f0",
+        "0.002",
+    )
+    in_hz = run_json(
+        capsys,
+        "tune",
+        "--frequency-hz",
+        "0.2",
+        "--nu",
+        "0.03",
+        "--damping-ratio",
+        "0.01",
+        "--force-n",
+        "4e3",
+        "--modal-mass-kg",
+        "2e6",
+    )
     assert in_hz["params"] == in_rad["params"] and in_hz["results"] == in_rad["results"]
-    decrement = run_json(capsys, "tune", "--frequency-hz", "0.2", "--nu", "0.03",
-                         "--log-decrement", "0.05", "--f0", "0.002")["params"]  # fmt: skip
+    decrement = run_json(
+        capsys,
+        "tune",
+        "--frequency-hz",
+        "0.2",
+        "--nu",
+        "0.03",
+        "--log-decrement",
+        "0.05",
+        "--f0",
+        "0.002",
+    )["params"]
     zeta = 0.05 / math.sqrt(4 * math.pi**2 + 0.05**2)
     assert decrement["n_x"] == pytest.approx(zeta * 2 * math.pi * 0.2, rel=1e-12)
 
@@ -107,13 +161,22 @@ def test_engineers_units_as_options(capsys):
         (["tune", "--omega0", "1e9"], None, "--omega0 = 1000000000.0 is out of range"),
         (["sweep", "--omega0", "1e-9"], None, "--omega0 = 1e-09 is out of range"),
         (["simulate", "--omega", "0", "--t-end", "20"], None, "--omega"),
-        (["simulate", "--omega", "1e9", "--t-end", "5"], None,
-         "--omega = 1000000000.0 is out of range: need --omega >= 0.13 rad/s and <= 13 rad/s"),
+        (
+            ["simulate", "--omega", "1e9", "--t-end", "5"],
+            None,
+            "--omega = 1000000000.0 is out of range: need --omega >= 0.13 rad/s and <= 13 rad/s",
+        ),
         (["simulate", "--omega", "1.3", "--t-end", "1e12"], None, "--t-end = 1000000000000.0"),
-        (["simulate", "--omega", "1.3", "--t-end", "9e4", "--samples-per-period", "1000"], None,
-         "samples: need at most 2e+06"),
-        (["simulate", "--omega", "1.3", "--t-end", "5", "--samples-per-period", "5000"], None,
-         "--samples-per-period = 5000 is out of range"),
+        (
+            ["simulate", "--omega", "1.3", "--t-end", "9e4", "--samples-per-period", "1000"],
+            None,
+            "samples: need at most 2e+06",
+        ),
+        (
+            ["simulate", "--omega", "1.3", "--t-end", "5", "--samples-per-period", "5000"],
+            None,
+            "--samples-per-period = 5000 is out of range",
+        ),
         (["sweep", "--n", "100000000"], None, "--n = 100000000 is out of range"),
         (["sweep", "--n", "2002"], None, "need --n >= 1 and <= 2001"),
         (["sweep", "--n", "3", "--omega-min", "0.1"], None, "--omega-min = 0.1 is out of range"),
@@ -125,8 +188,11 @@ def test_engineers_units_as_options(capsys):
         (["tune", "--params", "{file}"], TOWER.replace("nu: 0.03", "nu: fifty"), "nu"),
         (["tune", "--params", "{missing}"], None, "missing.yaml"),
         (["tune", "--f0", "1", "--f0-g", "0.1"], None, "--f0 or --f0-g, not both"),
-        (["tune", "--omega0", "1", "--frequency-hz", "0.2"], None,
-         "give the frequency once: --omega0 or --frequency-hz, not both"),
+        (
+            ["tune", "--omega0", "1", "--frequency-hz", "0.2"],
+            None,
+            "give the frequency once: --omega0 or --frequency-hz, not both",
+        ),
         (["tune", "--method", "best"], None, "--method"),
         (["tune", *ONE, "--tuning", "best"], None, "--tuning must be one of"),
         (["tune", "--frequency-hz", "-1"], None, "--frequency-hz = -1.0 is out of range"),
@@ -150,43 +216,70 @@ def test_engineers_units_as_options(capsys):
         (["design", "--mass", "1e12"], None, "--modal-mass-kg = 1000000000000.0 is out of range"),
         (["design", "--mass", "1e5", "--density", "0"], None, "--density >= 500 kg/m^3"),
         (["design", "--mass", "1e5", "--density", "30000"], None, "<= 25000 kg/m^3"),
-        (["design", "--mass", "1e5", "--wind-speed", "-3", "--drag-area", "30"], None,
-         "--wind-speed > 0 m/s"),
-        (["design", "--mass", "1e5", "--wind-speed", "81", "--drag-area", "30"], None,
-         "--wind-speed > 0 m/s and <= 80 m/s"),
-        (["design", "--mass", "1e5", "--wind-speed", "30", "--drag-area", "nan"], None,
-         "--drag-area > 0 m^2"),
-        (["design", "--mass", "1e5", "--wind-speed", "30", "--drag-area", "2e5"], None,
-         "--drag-area > 0 m^2 and <= 100000 m^2"),
+        (
+            ["design", "--mass", "1e5", "--wind-speed", "-3", "--drag-area", "30"],
+            None,
+            "--wind-speed > 0 m/s",
+        ),
+        (
+            ["design", "--mass", "1e5", "--wind-speed", "81", "--drag-area", "30"],
+            None,
+            "--wind-speed > 0 m/s and <= 80 m/s",
+        ),
+        (
+            ["design", "--mass", "1e5", "--wind-speed", "30", "--drag-area", "nan"],
+            None,
+            "--drag-area > 0 m^2",
+        ),
+        (
+            ["design", "--mass", "1e5", "--wind-speed", "30", "--drag-area", "2e5"],
+            None,
+            "--drag-area > 0 m^2 and <= 100000 m^2",
+        ),
         (["design", "--mass", "1e5", "--wind-speed", "30"], None, "go together"),
         (["design", "--mass", "1e5", "--pga", "0"], None, "--pga > 0 m/s^2"),
         (["design", "--mass", "1e5", "--pga", "31"], None, "--pga > 0 m/s^2 and <= 30 m/s^2"),
         (["design", "--mass", "1e5", "--record", "ElCentro"], None, "--record"),
         (["simulate", "--omega", "1.3", "--t-end", "0"], None, "--t-end > 0 s"),
-        (["simulate", "--omega", "1.3", "--t-end", "5", "--samples-per-period", "1"], None,
-         "--samples-per-period >= 2"),
+        (
+            ["simulate", "--omega", "1.3", "--t-end", "5", "--samples-per-period", "1"],
+            None,
+            "--samples-per-period >= 2",
+        ),
         (["simulate", "--omega", "nan", "--t-end", "5"], None, "--omega >= 0.13 rad/s"),
         (["simulate", "--omega", "1.3", "--steady", "--t-end", "5"], None, "--t-end"),
-        (["simulate", "--omega", "1.3", "--spatial", "--perturbation", "0.6"], None,
-         "--perturbation >= -0.5 rad and <= 0.5 rad"),
-        (["simulate", "--omega", "1.3", "--t-end", "5", "--perturbation", "0.1"], None,
-         "--perturbation applies with --spatial only"),
+        (
+            ["simulate", "--omega", "1.3", "--spatial", "--perturbation", "0.6"],
+            None,
+            "--perturbation >= -0.5 rad and <= 0.5 rad",
+        ),
+        (
+            ["simulate", "--omega", "1.3", "--t-end", "5", "--perturbation", "0.1"],
+            None,
+            "--perturbation applies with --spatial only",
+        ),
         (["sweep", "--n", "0"], None, "--n >= 1"),
         (["sweep", "--n", "three"], None, "--n must be an integer"),
         (["tune", "--f0-g", "-1"], None, "--f0-g >= 0"),
         (["tune", "--nu", ""], None, "--nu must be a real number"),
         (["tune", "--omgea0", "1"], None, "unrecognized arguments: --omgea0"),
-        (["tune", "--params", "{file}"], TOWER + "rbar: -1\nn_eta: 0.09\n",
-         "system.yaml: rbar = -1.0 is out of range"),
+        (
+            ["tune", "--params", "{file}"],
+            TOWER + "rbar: -1\nn_eta: 0.09\n",
+            "system.yaml: rbar = -1.0 is out of range",
+        ),
         (["tune", "--params", "{file}"], TOWER + "f0: 1\n", "f0 or f0_g, not both"),
-        (["tune", "--params", "{file}"], "nu: 0.1\n",
-         "must give omega0 or frequency_hz, n_x or damping_ratio or log_decrement, f0 or f0_g "
-         "or force_n"),
+        (
+            ["tune", "--params", "{file}"],
+            "nu: 0.1\n",
+            "must give omega0 or frequency_hz, n_x or damping_ratio or log_decrement, f0 or f0_g "
+            "or force_n",
+        ),
         (["tune", "--params", "{file}"], TOWER + "rbar: 9.9\n", "give both rbar and n_eta"),
         (["tune", "--params", "{file}"], TOWER + "tuning: best\n", "tuning"),
         (["tune", "--params", "{file}"], TOWER.replace("0.85", "1e9"), "omega0"),
     ],
-)  # fmt: skip
+)
 def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, yaml_text, named):
     file = write(tmp_path, yaml_text) if yaml_text is not None else None
     missing = str(tmp_path / "missing.yaml")
@@ -234,8 +327,9 @@ def test_the_work_limits(capsys):
     )
     # the longest run: MAX_PERIODS periods of the fastest of forcing, carrier and ball
     longest = 20_000 * 2 * math.pi / max(1.3, PAPER.omega_abs)
-    assert f"<= {longest:g} s" in run_error(capsys, "simulate", "--omega", "1.3", "--t-end",
-                                            repr(longest * 1.001))  # fmt: skip
+    assert f"<= {longest:g} s" in run_error(
+        capsys, "simulate", "--omega", "1.3", "--t-end", repr(longest * 1.001)
+    )
 
 
 def test_help_shows_each_keys_unit(capsys):

@@ -84,13 +84,20 @@ COMMANDS = {
     "tune given": ("tune", *ONE, "--rbar", "5", "--n-eta", "0.1"),
     "simulate steady": ("simulate", "--steady", "--omega", "1.1", *ONE),
     "simulate trajectory": ("simulate", "--omega", "1.1", "--t-end", "20", *ONE),
-    "simulate detaching": ("simulate", "--steady", *PAPER_GIVEN, "--f0-g", "0.1", "--omega",
-                           "1.3641441"),
+    "simulate detaching": (
+        "simulate",
+        "--steady",
+        *PAPER_GIVEN,
+        "--f0-g",
+        "0.1",
+        "--omega",
+        "1.3641441",
+    ),
     "simulate spatial": ("simulate", "--spatial", "--omega", "1.3", "--t-end", "20"),
     "sweep": ("sweep", "--n", "3", *ONE),
     "design": ("design", "--mass", "2e5", *ONE),
     "design wind": ("design", "--mass", "2e5", *ONE, "--wind-speed", "30", "--drag-area", "30"),
-}  # fmt: skip
+}
 
 
 @pytest.mark.parametrize("argv", list(COMMANDS.values()), ids=list(COMMANDS))

@@ -20,8 +20,12 @@ def test_a_first_run_says_at_once_that_it_compiles_and_ctrl_c_ends_it(tmp_path):
     started = time.monotonic()
     process = subprocess.Popen(
         [str(BVA), "simulate", "--omega", "1.3", "--steady"],
-        cwd=ROOT, env=environment, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )  # fmt: skip
+        cwd=ROOT,
+        env=environment,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         first = process.stderr.readline()
         spoke_after = time.monotonic() - started
@@ -39,6 +43,10 @@ def test_a_first_run_says_at_once_that_it_compiles_and_ctrl_c_ends_it(tmp_path):
 def test_a_warm_cache_says_nothing_on_stderr():
     result = subprocess.run(
         [str(BVA), "simulate", "--omega", "1.3", "--steady", "--json"],
-        cwd=ROOT, capture_output=True, text=True, timeout=120, check=False,
-    )  # fmt: skip
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
     assert result.returncode == 0 and result.stderr == ""

@@ -27,8 +27,9 @@ def test_the_harmonic_balance_kernel_is_the_residual_and_its_partials(params):
     p = kernels.parameters(params, 1.0)
     phase = omega * t
     r, *blocks = kernels.rolling_residual(p, phase, q, qd, qdd, partials=True)
-    np.testing.assert_allclose(r, model.residual(params, phase, q, qd, qdd, 1.0),
-                               rtol=1e-13, atol=1e-13)  # fmt: skip
+    np.testing.assert_allclose(
+        r, model.residual(params, phase, q, qd, qdd, 1.0), rtol=1e-13, atol=1e-13
+    )
     expected = model.residual_partials(params, phase, q, qd, qdd, 1.0)
     for got, want in zip(blocks, expected, strict=True):
         np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13)
@@ -36,9 +37,12 @@ def test_the_harmonic_balance_kernel_is_the_residual_and_its_partials(params):
     coordinates = (np.reshape(v, (2, 4, 10)) for v in (y[[0, 2]], y[[1, 3]], qdd))
     stacked = kernels.rolling_residual(p, phase[:10], *coordinates)
     assert stacked.shape == (4, 10, 2)
-    np.testing.assert_allclose(stacked[1], model.residual(
-        params, phase[:10], y[[0, 2], 10:20], y[[1, 3], 10:20], qdd[:, 10:20], 1.0), rtol=1e-13,
-        atol=1e-13)  # fmt: skip
+    np.testing.assert_allclose(
+        stacked[1],
+        model.residual(params, phase[:10], y[[0, 2], 10:20], y[[1, 3], 10:20], qdd[:, 10:20], 1.0),
+        rtol=1e-13,
+        atol=1e-13,
+    )
 
 
 @pytest.mark.parametrize("params", [PAPER, MAST], ids=["fixed-in-y", "mast"])
@@ -80,18 +84,22 @@ def test_the_compiled_monodromy_is_the_numpy_product(params):
 
     hb, stack, frequencies, _ = orbit_stack(params)
     periods = 2 * np.pi / frequencies
-    for generator in (hb.variational_generator_batch(stack, frequencies),
-                      hb.out_of_plane_generator(stack, frequencies)):  # fmt: skip
+    for generator in (
+        hb.variational_generator_batch(stack, frequencies),
+        hb.out_of_plane_generator(stack, frequencies),
+    ):
         compiled = monodromy_batch(generator, periods, 16)
         numpy_route = monodromy_batch(generator, periods, 16, compiled=False)
-        np.testing.assert_allclose(compiled, numpy_route, rtol=1e-12,
-                                   atol=1e-12 * np.max(np.abs(numpy_route)))  # fmt: skip
+        np.testing.assert_allclose(
+            compiled, numpy_route, rtol=1e-12, atol=1e-12 * np.max(np.abs(numpy_route))
+        )
     # one step: the exponential of a large matrix (scaled and squared), against expm_stack
     rng = np.random.default_rng(17)
     a = rng.normal(scale=3.0, size=(3, 1, 4, 4))
     h = np.array([0.5, 1.0, 2.0])
-    np.testing.assert_allclose(magnus_product(a, a, h), expm_stack(h[:, None, None] * a[:, 0]),
-                               rtol=1e-12, atol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(
+        magnus_product(a, a, h), expm_stack(h[:, None, None] * a[:, 0]), rtol=1e-12, atol=1e-12
+    )
 
 
 @pytest.mark.parametrize("params", [PAPER, OTHER])
@@ -114,13 +122,23 @@ def test_the_compiled_orbit_extremes_are_the_numpy_description(params):
     with np.errstate(invalid="ignore"):
         mu = required_friction(params, e, ed, edd)
     mu_max = np.where(valid, -_refined_min(-np.where(valid[:, None], mu, 0.0)), np.nan)
-    want = np.column_stack([-_refined_min(-x), _refined_min(x), -_refined_min(-e),
-                            _refined_min(e), eta_max, normal_min, mu_max])  # fmt: skip
+    want = np.column_stack(
+        [
+            -_refined_min(-x),
+            _refined_min(x),
+            -_refined_min(-e),
+            _refined_min(e),
+            eta_max,
+            normal_min,
+            mu_max,
+        ]
+    )
     signals = fourier_signals(hb.coefficients(stack), frequencies, hb.fine_tau)
     got = kernels.orbit_extremes(hb._constants, *signals)
     assert valid.any() and not valid.all()
     np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-12)
     orbits = hb.orbits(stack, frequencies)
     assert [o.valid for o in orbits] == list(valid)
-    np.testing.assert_allclose([o.x_amplitude for o in orbits],
-                               (want[:, 0] - want[:, 1]) / 2, rtol=1e-11)  # fmt: skip
+    np.testing.assert_allclose(
+        [o.x_amplitude for o in orbits], (want[:, 0] - want[:, 1]) / 2, rtol=1e-11
+    )

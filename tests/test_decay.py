@@ -27,13 +27,24 @@ def _linear_decay(params, x0, t_end):
     t = np.linspace(0.0, t_end, 40001)
     x = state(t)[0]
     inner = np.flatnonzero((x[1:-1] > x[:-2]) & (x[1:-1] >= x[2:])) + 1
-    times = [0.0] + [minimize_scalar(lambda s: -state(s)[0, 0], bounds=(t[i - 1], t[i + 1]),
-                                     method="bounded", options={"xatol": 1e-12}).x
-                     for i in inner]  # fmt: skip
+    times = [0.0] + [
+        minimize_scalar(
+            lambda s: -state(s)[0, 0],
+            bounds=(t[i - 1], t[i + 1]),
+            method="bounded",
+            options={"xatol": 1e-12},
+        ).x
+        for i in inner
+    ]
     x, eta, xd, etad = state(np.array(times))
     p = params
-    e = ((1 + p.nu) / 2 * xd**2 - p.nu * p.rbar * xd * etad + 0.7 * p.nu * p.rbar**2 * etad**2
-         + p.omega0**2 * x**2 / 2 + p.nu * p.g * p.rbar * eta**2 / 2)  # fmt: skip
+    e = (
+        (1 + p.nu) / 2 * xd**2
+        - p.nu * p.rbar * xd * etad
+        + 0.7 * p.nu * p.rbar**2 * etad**2
+        + p.omega0**2 * x**2 / 2
+        + p.nu * p.g * p.rbar * eta**2 / 2
+    )
     return np.array(times), x, np.log(e[:-1] / e[1:]) / 2
 
 
@@ -61,13 +72,16 @@ def test_a_carrier_alone_decays_with_its_own_decrement():
     np.testing.assert_allclose(decay.damping_ratios, carrier.damping_ratio, rtol=1e-7)
     assert decay.mean_log_decrement == pytest.approx(carrier.log_decrement, rel=1e-7)
     assert decay.decay_rate == pytest.approx(bare.n_x, rel=1e-7)  # sigma = zeta omega0
-    np.testing.assert_allclose(decay.cycle_amplitudes,
-                               np.sqrt(decay.amplitudes[:-1] * decay.amplitudes[1:]))  # fmt: skip
+    np.testing.assert_allclose(
+        decay.cycle_amplitudes, np.sqrt(decay.amplitudes[:-1] * decay.amplitudes[1:])
+    )
 
 
 def test_the_ball_damps_the_carrier_and_its_damping_changes_with_the_swing():
-    bare = min(loads.modal_damping(dataclasses.replace(PAPER, nu=0.0)),
-               key=lambda m: abs(m.frequency - PAPER.omega0))  # fmt: skip
+    bare = min(
+        loads.modal_damping(dataclasses.replace(PAPER, nu=0.0)),
+        key=lambda m: abs(m.frequency - PAPER.omega0),
+    )
     small, large = free_decay(PAPER, 0.01, cycles=20), free_decay(PAPER, 2.0, cycles=20)
     assert small.valid and large.valid and large.eta_max > 0.7
     assert small.mean_log_decrement > 2.5 * bare.log_decrement

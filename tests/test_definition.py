@@ -27,8 +27,14 @@ SYSTEMS = [PAPER, OTHER]
 def random_states(count, seed):
     rng = np.random.default_rng(seed)
     t = rng.uniform(0, 20, count)
-    y = np.vstack([rng.uniform(-2, 2, count), rng.uniform(-2, 2, count),
-                   rng.uniform(-1.4, 1.4, count), rng.uniform(-1.5, 1.5, count)])  # fmt: skip
+    y = np.vstack(
+        [
+            rng.uniform(-2, 2, count),
+            rng.uniform(-2, 2, count),
+            rng.uniform(-1.4, 1.4, count),
+            rng.uniform(-1.5, 1.5, count),
+        ]
+    )
     return t, y, rng.uniform(0.3, 3.0, count)
 
 
@@ -50,12 +56,14 @@ def definition(params, t, y, omega, friction=None):
 def test_time_domain_path(params):
     t, y, omega = random_states(40, seed=1)
     expected = definition(params, t, y, omega)
-    np.testing.assert_allclose(model.accelerations(params, t, y, omega), expected, rtol=1e-12,
-                               atol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(
+        model.accelerations(params, t, y, omega), expected, rtol=1e-12, atol=1e-12
+    )
     for k in range(len(t)):
         fast = model.scalar_rhs(params, omega[k])(t[k], y[:, k])
-        np.testing.assert_allclose(fast[:2], [expected[0][k], expected[1][k]], rtol=1e-12,
-                                   atol=1e-12)  # fmt: skip
+        np.testing.assert_allclose(
+            fast[:2], [expected[0][k], expected[1][k]], rtol=1e-12, atol=1e-12
+        )
 
 
 @pytest.mark.parametrize("params", SYSTEMS)
@@ -129,8 +137,9 @@ def test_sliding_path(params, friction):
         x_dd, eta_dd, tangential, normal = model.scalar_rhs(params, omega[k], slip=friction)(
             t[k], y[:, k]
         )
-        np.testing.assert_allclose([x_dd, eta_dd], [expected[0][k], expected[1][k]],
-                                   rtol=1e-12, atol=1e-12)  # fmt: skip
+        np.testing.assert_allclose(
+            [x_dd, eta_dd], [expected[0][k], expected[1][k]], rtol=1e-12, atol=1e-12
+        )
         n0, n1 = model.normal_coefficients(params, (y[0, k], y[2, k]), (y[1, k], y[3, k]))
         assert normal == pytest.approx(n0 + n1[0] * x_dd + n1[1] * eta_dd, rel=1e-12, abs=1e-12)
         assert tangential == pytest.approx(-friction * normal, rel=1e-12, abs=1e-12)
@@ -153,8 +162,9 @@ def test_forced_newton_failure_is_reported_as_a_solver_failure():
     result = hb.solve(1.3, hb.linear_guess(1.3), max_iter=1)
     assert not result.ok and result.status == "max_iter"
     assert "did not converge in 1 iterations" in result.message
-    singular = newton(lambda x, jac: (x * 0 + 1.0, np.zeros((1, 1))) if jac else x * 0 + 1.0,
-                      [0.0], tol=1e-12)  # fmt: skip
+    singular = newton(
+        lambda x, jac: (x * 0 + 1.0, np.zeros((1, 1))) if jac else x * 0 + 1.0, [0.0], tol=1e-12
+    )
     assert singular.status == "singular"
 
 
@@ -164,8 +174,10 @@ def test_forced_failure_in_the_frequency_response_is_not_physics():
     assert response.solver_failed.all()
     assert not response.left_domain.any()
     assert np.isnan(response.x_amplitude).all()
-    assert all("did not converge" in m or "corrector" in m or "no solution" in m
-               for m in response.messages)  # fmt: skip
+    assert all(
+        "did not converge" in m or "corrector" in m or "no solution" in m
+        for m in response.messages
+    )
     assert "solver failed" in response.message
     peak = bva_lib.design.nonlinear_tuning.nonlinear_peak(
         PAPER, band=(1.15, 1.4), n_omega=6, max_iter=1

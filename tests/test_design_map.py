@@ -26,13 +26,17 @@ def serial():
 def test_map_points_are_the_nonlinear_peaks(serial):
     # one point recomputed directly
     best = tune(dataclasses.replace(PAPER, nu=0.05), "minimax")
-    actual = dataclasses.replace(PAPER, nu=0.05, omega0=1.3 * 1.05, f0=0.03 * 9.81,
-                                 rbar=best.rbar, n_eta=best.n_eta)  # fmt: skip
+    actual = dataclasses.replace(
+        PAPER, nu=0.05, omega0=1.3 * 1.05, f0=0.03 * 9.81, rbar=best.rbar, n_eta=best.n_eta
+    )
     band = (0.8 * actual.omega0, 1.25 * actual.omega0)
     assert serial.peak[1, 1, 1] == pytest.approx(nonlinear_peak(actual, band, 31).peak, rel=1e-12)
     assert serial.peak.shape == (2, 2, 2) and np.all(serial.reduction > 1)
-    np.testing.assert_allclose(serial.rbar, [t.rbar for t in (tune(dataclasses.replace(
-        PAPER, nu=m), "minimax") for m in GRID["nu"])], rtol=1e-12)  # fmt: skip
+    np.testing.assert_allclose(
+        serial.rbar,
+        [t.rbar for t in (tune(dataclasses.replace(PAPER, nu=m), "minimax") for m in GRID["nu"])],
+        rtol=1e-12,
+    )
 
 
 @pytest.mark.slow
@@ -44,8 +48,9 @@ def test_local_processes_give_the_same_map(serial):
 @pytest.mark.slow
 def test_a_local_dask_cluster_gives_the_same_map(serial):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:  # fmt: skip
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
         with distributed.Client(cluster) as client:
             mapped = design_map(PAPER, **GRID, n_omega=31, executor=client)
             via_executor = design_map(PAPER, **GRID, n_omega=31, executor=client.get_executor())

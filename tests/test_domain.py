@@ -45,8 +45,9 @@ def test_a_start_at_or_beyond_the_equator_is_refused(eta):
 
 
 def test_a_start_inside_is_taken_as_it_is():
-    np.testing.assert_array_equal(domain.check_start_state([0.1, 0.2, 1.5, -0.3]),
-                                  [0.1, 0.2, 1.5, -0.3])  # fmt: skip
+    np.testing.assert_array_equal(
+        domain.check_start_state([0.1, 0.2, 1.5, -0.3]), [0.1, 0.2, 1.5, -0.3]
+    )
     with pytest.raises(ValueError, match="y0"):
         domain.check_start_state([0.0, 0.0, 0.0])
 
@@ -72,8 +73,14 @@ def test_the_start_must_press_on_the_cavity(x, eta, pressed):
 def test_the_samples_along_a_trajectory_are_the_contact_by_hand(params):
     rng = np.random.default_rng(8)
     t = rng.uniform(0.0, 10.0, 30)
-    y = np.vstack([rng.normal(0.0, 0.3, 30), rng.normal(size=30),
-                   rng.uniform(-1.0, 1.0, 30), rng.normal(size=30)])  # fmt: skip
+    y = np.vstack(
+        [
+            rng.normal(0.0, 0.3, 30),
+            rng.normal(size=30),
+            rng.uniform(-1.0, 1.0, 30),
+            rng.normal(size=30),
+        ]
+    )
     ground = rng.normal(0.0, 0.5, 30)
     x_ddot, eta_ddot, mu, normal, tangential = domain.along_trajectory(
         params, 1.2, t, y, ground=ground
@@ -82,12 +89,15 @@ def test_the_samples_along_a_trajectory_are_the_contact_by_hand(params):
     np.testing.assert_allclose(x_ddot, want_x, rtol=1e-13)
     np.testing.assert_allclose(eta_ddot, want_eta, rtol=1e-13)
     # the contact takes the absolute acceleration x'' + a_g
-    np.testing.assert_allclose(normal, normal_by_hand(params, y[2], y[3], x_ddot + ground),
-                               rtol=1e-12, atol=1e-14)  # fmt: skip
+    np.testing.assert_allclose(
+        normal, normal_by_hand(params, y[2], y[3], x_ddot + ground), rtol=1e-12, atol=1e-14
+    )
     # along the equations of motion the friction only spins the ball: -0.4 rbar eta'' / g
-    np.testing.assert_allclose(tangential, -0.4 * params.rbar * eta_ddot / params.g,
-                               rtol=1e-10, atol=1e-13)  # fmt: skip
+    np.testing.assert_allclose(
+        tangential, -0.4 * params.rbar * eta_ddot / params.g, rtol=1e-10, atol=1e-13
+    )
     pressed = normal > 0
-    np.testing.assert_allclose(mu[pressed], np.abs(tangential[pressed]) / normal[pressed],
-                               rtol=1e-10)  # fmt: skip
+    np.testing.assert_allclose(
+        mu[pressed], np.abs(tangential[pressed]) / normal[pressed], rtol=1e-10
+    )
     assert np.all(np.isnan(mu[~pressed]))

@@ -40,8 +40,11 @@ def definition(params, t, y, ground, force, friction=None):
         right -= friction * n0[..., None] * row
     qdd = np.linalg.solve(mass, right[..., None])[..., 0]
     normal = n0 + n1[..., 0] * qdd[..., 0]
-    tangential = -model.SPIN_INERTIA * params.rbar * qdd[..., 1] if friction is None else (
-        -friction * normal)  # fmt: skip
+    tangential = (
+        -model.SPIN_INERTIA * params.rbar * qdd[..., 1]
+        if friction is None
+        else (-friction * normal)
+    )
     return qdd[..., 0], qdd[..., 1], tangential, normal
 
 
@@ -63,16 +66,24 @@ def test_kernel_with_a_record_is_the_definition(params, what, slip):
     rng = np.random.default_rng(7)
     record = random_record(3)
     kind = kernels.ROLLING if slip is None else kernels.SLIP
-    p = kernels.parameters(params, 0.7, slip=0.0 if slip is None else slip,
-                           record=(what,) + record)  # fmt: skip
+    p = kernels.parameters(
+        params, 0.7, slip=0.0 if slip is None else slip, record=(what,) + record
+    )
     for t in np.concatenate([rng.uniform(0.0, 6.5, 30), [0.3, 0.32, 6.28, 6.5]]):
-        y = np.array([rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1.4, 1.4),
-                      rng.uniform(-1.5, 1.5)])  # fmt: skip
+        y = np.array(
+            [
+                rng.uniform(-2, 2),
+                rng.uniform(-2, 2),
+                rng.uniform(-1.4, 1.4),
+                rng.uniform(-1.5, 1.5),
+            ]
+        )
         value = record_at(record, t)
         ground, force = (value, 0.0) if what == kernels.GROUND else (0.0, value)
         expected = definition(params, t, y, ground, force, slip)
-        np.testing.assert_allclose(kernels.accelerations(kind, p, t, y), expected, rtol=1e-11,
-                                   atol=1e-11)  # fmt: skip
+        np.testing.assert_allclose(
+            kernels.accelerations(kind, p, t, y), expected, rtol=1e-11, atol=1e-11
+        )
     assert kernels.record_value(p, 0.29) == 0.0 and kernels.record_value(p, 7.0) == 0.0
 
 
@@ -80,20 +91,23 @@ def test_steps_end_at_the_breaks_and_none_crosses_one():
     from bva_lib.compiled import dop853
 
     p = kernels.parameters(PAPER, 1.0, record=(kernels.FORCE,) + random_record(5))
-    run = dop853.run(kernels.ROLLING, p, 2, (0.0, 6.5), np.zeros(4), rtol=1e-9, atol=1e-12,
-                     breaks=0.02)  # fmt: skip
+    run = dop853.run(
+        kernels.ROLLING, p, 2, (0.0, 6.5), np.zeros(4), rtol=1e-9, atol=1e-12, breaks=0.02
+    )
     index = run.ts / 0.02
     ends = np.isclose(index, np.round(index), rtol=0, atol=1e-9)
     assert ends.sum() >= 6.5 / 0.02 - 1  # a step ends at every break
     k = np.floor(index[:-1] + 1e-9)  # no step from one break interval into the next but one
     assert np.all(index[1:] <= k + 1 + 1e-9)
     plain = dop853.run(kernels.ROLLING, p, 2, (0.0, 6.5), np.zeros(4), rtol=1e-9, atol=1e-12)
-    again = dop853.run(kernels.ROLLING, p, 2, (0.0, 6.5), np.zeros(4), rtol=1e-9, atol=1e-12,
-                       breaks=0.0)  # fmt: skip
+    again = dop853.run(
+        kernels.ROLLING, p, 2, (0.0, 6.5), np.zeros(4), rtol=1e-9, atol=1e-12, breaks=0.0
+    )
     assert np.array_equal(plain.ts, again.ts)
     with pytest.raises(ValueError, match="breaks"):
-        dop853.run(kernels.ROLLING, p, 2, (0.0, 1.0), np.zeros(4), rtol=1e-9, atol=1e-12,
-                   breaks=math.nan)  # fmt: skip
+        dop853.run(
+            kernels.ROLLING, p, 2, (0.0, 1.0), np.zeros(4), rtol=1e-9, atol=1e-12, breaks=math.nan
+        )
 
 
 def test_a_record_needs_a_kind_a_step_and_samples():
@@ -111,8 +125,14 @@ def test_energy_rate_is_the_power_of_the_ground_and_the_force(params):
     equals the ground's and the force's power minus the dampers' dissipation."""
     rng = np.random.default_rng(11)
     for _ in range(20):
-        y = np.array([rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1.4, 1.4),
-                      rng.uniform(-1.5, 1.5)])  # fmt: skip
+        y = np.array(
+            [
+                rng.uniform(-2, 2),
+                rng.uniform(-2, 2),
+                rng.uniform(-1.4, 1.4),
+                rng.uniform(-1.5, 1.5),
+            ]
+        )
         t, ground, force = rng.uniform(0, 10), rng.normal(0, 3), rng.normal(0, 3)
         x_dd, eta_dd = model.accelerations(params, t, y, 0.9, ground, force)
         rate = np.array([y[1], x_dd, y[3], eta_dd])
@@ -163,9 +183,14 @@ def test_synthetic_motion_has_the_spectrums_variance():
     """Across seeds, the stationary samples' variance at fixed times is the spectrum's
     integral up to the cutoff, within four standard errors."""
     cutoff = 60.0
-    records = np.array([eq.synthetic_motion(FIRM, duration=20.0, dt=0.02, seed=s,
-                                            envelope=False, cutoff=cutoff).acceleration
-                        for s in range(400)])  # fmt: skip
+    records = np.array(
+        [
+            eq.synthetic_motion(
+                FIRM, duration=20.0, dt=0.02, seed=s, envelope=False, cutoff=cutoff
+            ).acceleration
+            for s in range(400)
+        ]
+    )
     omega = np.linspace(0.0, cutoff, 200001)
     expected = np.trapezoid(kanai_tajimi(FIRM, omega), omega)
     variance = np.mean(records[:, ::50] ** 2, axis=0)  # 20 times, 400 seeds each

@@ -20,10 +20,12 @@ import bva_lib
 from bva_lib.design.nonlinear_tuning import nonlinear_peak
 from bva_lib.linear.optimal import mean_square_response, peak_amplitude
 
-QUICK = settings(max_examples=25, deadline=None, derandomize=True,
-                 suppress_health_check=[HealthCheck.too_slow])  # fmt: skip
-SLOW = settings(max_examples=8, deadline=None, derandomize=True,
-                suppress_health_check=[HealthCheck.too_slow])  # fmt: skip
+QUICK = settings(
+    max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
+SLOW = settings(
+    max_examples=8, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 
 STATUSES = {"ok", "equator", "detached", "solver_failed"}
 

@@ -80,8 +80,12 @@ def peak(p):
     a = amplitude(p, omega)
     best = 0.0
     for i in np.flatnonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:])) + 1:
-        found = minimize_scalar(lambda w: -amplitude(p, w)[0], bounds=(omega[i - 1], omega[i + 1]),
-                                method="bounded", options={"xatol": 1e-12})  # fmt: skip
+        found = minimize_scalar(
+            lambda w: -amplitude(p, w)[0],
+            bounds=(omega[i - 1], omega[i + 1]),
+            method="bounded",
+            options={"xatol": 1e-12},
+        )
         best = max(best, -found.fun)
     return best
 
@@ -183,8 +187,12 @@ def test_a_tuning_step_without_a_solution_is_said_in_words(tmp_path):
     system, p = build_book_system("overdamped"), structure.params
     chapters = build_book.source_notebooks()[1:3]  # 02 (glued by the results page) and 03
     for notebook in chapters:
-        build_book.execute_notebooks(tmp_path / notebook.stem, notebooks=[notebook],
-                                     parameters={"system": system}, quiet=True)  # fmt: skip
+        build_book.execute_notebooks(
+            tmp_path / notebook.stem,
+            notebooks=[notebook],
+            parameters={"system": system},
+            quiet=True,
+        )
     path = tmp_path / "03_optimum_tuning" / "03_optimum_tuning.ipynb"
     values = glued(path)
     assert "rbar_opt" not in values and "n_eta_opt" not in values

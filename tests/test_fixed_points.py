@@ -207,8 +207,10 @@ def test_the_paper_s_frequencies_are_not_invariant_for_the_ball():
     omega1, omega2 = invariant_frequencies(PAPER)
     assert (round(omega1, 3), round(omega2, 3)) == (1.178, 1.346)
     gammas = np.array(bva_lib.fixed_point_frequencies(PAPER))
-    heights = [bva_lib.linear_amplitude(dataclasses.replace(PAPER, n_eta=n), gammas)
-               for n in (0.02, 0.18, 0.5)]  # fmt: skip
+    heights = [
+        bva_lib.linear_amplitude(dataclasses.replace(PAPER, n_eta=n), gammas)
+        for n in (0.02, 0.18, 0.5)
+    ]
     assert np.max(heights, axis=0) / np.min(heights, axis=0) == pytest.approx([1.9, 1.9], abs=0.4)
 
 

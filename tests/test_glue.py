@@ -13,8 +13,7 @@ from bva_lib.book.tables import MarkdownText, markdown_table
 
 def recorded(module, attribute, call):
     calls = []
-    with unittest.mock.patch.object(module, attribute,
-                                    lambda *a, **k: calls.append((a, k))):  # fmt: skip
+    with unittest.mock.patch.object(module, attribute, lambda *a, **k: calls.append((a, k))):
         call()
     return calls
 
@@ -28,24 +27,27 @@ def recorded(module, attribute, call):
         "text",
         MarkdownText("$\\bar R$ = 4.3 m", plain="rbar = 4.3 m"),
         markdown_table([(1, 2)], ["a", "b"]),
-    ],  # fmt: skip
+    ],
     ids=["float", "numpy", "str", "markdown", "table"],
 )
 def test_the_output_is_myst_nb_s(value, display):
     import IPython.display
     import myst_nb.ext.glue
 
-    theirs = recorded(myst_nb.ext.glue, "ipy_display",
-                      lambda: myst_nb.glue("key", value, display=display))  # fmt: skip
-    ours = recorded(IPython.display, "display",
-                    lambda: book_glue.glue("key", value, display=display))  # fmt: skip
+    theirs = recorded(
+        myst_nb.ext.glue, "ipy_display", lambda: myst_nb.glue("key", value, display=display)
+    )
+    ours = recorded(
+        IPython.display, "display", lambda: book_glue.glue("key", value, display=display)
+    )
     assert ours == theirs and len(ours) == 1
     assert book_glue.GLUE_PREFIX == myst_nb.ext.glue.GLUE_PREFIX
 
 
 def test_gluing_imports_neither_nbformat_nor_jsonschema():
-    code = ("import sys; from bva_lib.book.glue import glue; glue('a', 1.0, display=False); "
-            "print(sorted({'nbformat', 'jsonschema', 'myst_nb'} & set(sys.modules)))")  # fmt: skip
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)  # fmt: skip
+    code = (
+        "import sys; from bva_lib.book.glue import glue; glue('a', 1.0, display=False); "
+        "print(sorted({'nbformat', 'jsonschema', 'myst_nb'} & set(sys.modules)))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"

@@ -25,8 +25,12 @@ def test_the_compiled_balance_is_the_generic_one(params):
     generic = HarmonicBalance.residual_batch(hb, stack, frequencies, jacobian=True)
     for got, want in zip(compiled, generic, strict=True):
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
-    np.testing.assert_allclose(hb.residual_batch(stack, frequencies), generic[0], rtol=1e-12,
-                               atol=1e-12 * np.max(np.abs(generic[0])))  # fmt: skip
+    np.testing.assert_allclose(
+        hb.residual_batch(stack, frequencies),
+        generic[0],
+        rtol=1e-12,
+        atol=1e-12 * np.max(np.abs(generic[0])),
+    )
 
 
 @pytest.mark.parametrize("params", [PAPER, OTHER])
@@ -49,8 +53,9 @@ def test_the_compiled_signals_and_floquet_generator_are_the_generic_ones(params)
     constant = fourier_signals(np.full((2, 2, 1), 0.5), [1.0, 2.0], hb.fine_tau)  # no harmonic
     np.testing.assert_array_equal(np.array(constant)[0], 0.5)
     np.testing.assert_array_equal(np.array(constant)[1:], 0.0)
-    assert np.array(fourier_signals(hb.coefficients(stack[:0]), frequencies[:0],
-                                    hb.fine_tau)).shape == (3, 2, 0, hb.fine_tau.size)  # fmt: skip
+    assert np.array(
+        fourier_signals(hb.coefficients(stack[:0]), frequencies[:0], hb.fine_tau)
+    ).shape == (3, 2, 0, hb.fine_tau.size)
     got = hb.variational_generator_batch(stack, frequencies)(times)
     want = HarmonicBalance.variational_generator_batch(hb, stack, frequencies)(times)
     assert got.shape == want.shape == (4, 9, 4, 4)

@@ -114,9 +114,16 @@ def test_check_keys_returns_floats():
 
 @pytest.mark.parametrize(
     ("typo", "meant"),
-    [("omgea0", "omega0"), ("frequency_Hz", "frequency_hz"), ("dampingratio", "damping_ratio"),
-     ("nu_", "nu"), ("n_eat", "n_eta"), ("modal_mass", "modal_mass_kg"), ("tunning", "tuning")],
-)  # fmt: skip
+    [
+        ("omgea0", "omega0"),
+        ("frequency_Hz", "frequency_hz"),
+        ("dampingratio", "damping_ratio"),
+        ("nu_", "nu"),
+        ("n_eat", "n_eta"),
+        ("modal_mass", "modal_mass_kg"),
+        ("tunning", "tuning"),
+    ],
+)
 def test_an_unknown_key_suggests_the_nearest(typo, meant):
     with pytest.raises(ValueError, match=f"unknown key '{typo}'; did you mean '{meant}'") as error:
         check_keys({typo: 1.0}, where="tower.yaml")

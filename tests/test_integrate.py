@@ -53,8 +53,9 @@ def test_the_sliding_steady_state_is_solve_ivp_s(compiled_calls):
         slow_run = sliding.simulate_sliding(PAPER, 1.3, 60.0, 0.2, 0.16)
     assert [kind for _, kind in fast_run.transitions] == [k for _, k in slow_run.transitions]
     assert len(fast_run.transitions) > 2
-    np.testing.assert_allclose([t for t, _ in fast_run.transitions],
-                               [t for t, _ in slow_run.transitions], rtol=1e-9)  # fmt: skip
+    np.testing.assert_allclose(
+        [t for t, _ in fast_run.transitions], [t for t, _ in slow_run.transitions], rtol=1e-9
+    )
     assert fast.x_amplitude == pytest.approx(slow.x_amplitude, rel=1e-10)
     assert fast.x_amplitude > 0
 

@@ -40,15 +40,16 @@ def test_the_kernels_are_the_definition(params, friction):
             rolling = kernel_call(kernels.derivatives, kernels.ROLLING, p, t[k], y[:, k], 4)
             rates = [y[1, k], expected[0][k], y[3, k], expected[1][k]]
             np.testing.assert_allclose(rolling, rates, rtol=1e-12, atol=1e-12)
-            stick = kernel_call(kernels.derivatives, kernels.STICK, p, t[k],
-                                [*y[:, k], 0.1], 5)  # fmt: skip
+            stick = kernel_call(kernels.derivatives, kernels.STICK, p, t[k], [*y[:, k], 0.1], 5)
             tangential = -model.SPIN_INERTIA * params.rbar * expected[1][k]
             assert stick[4] == pytest.approx(tangential / 0.4, rel=1e-12, abs=1e-12)
-            events = kernel_call(kernels.event_values, kernels.STICK, p, t[k],
-                                 [*y[:, k], 0.1], 3)  # fmt: skip
-            np.testing.assert_allclose(events, [math.pi / 2 - abs(y[2, k]), normal,
-                                                0.35 * normal - abs(tangential)],
-                                       rtol=1e-12, atol=1e-12)  # fmt: skip
+            events = kernel_call(kernels.event_values, kernels.STICK, p, t[k], [*y[:, k], 0.1], 3)
+            np.testing.assert_allclose(
+                events,
+                [math.pi / 2 - abs(y[2, k]), normal, 0.35 * normal - abs(tangential)],
+                rtol=1e-12,
+                atol=1e-12,
+            )
         else:
             mode = 1.0 if friction >= 0 else -1.0
             p = kernels.parameters(params, omega[k], slip=friction, mode=mode)
@@ -58,9 +59,12 @@ def test_the_kernels_are_the_definition(params, friction):
             np.testing.assert_allclose(slip[:4], rates, rtol=1e-12, atol=1e-12)
             assert slip[4] == pytest.approx(-friction * normal / 0.4, rel=1e-12, abs=1e-12)
             events = kernel_call(kernels.event_values, kernels.SLIP, p, t[k], state, 3)
-            np.testing.assert_allclose(events, [math.pi / 2 - abs(y[2, k]), normal,
-                                                mode * (params.rbar * y[3, k] + 0.2)],
-                                       rtol=1e-12, atol=1e-12)  # fmt: skip
+            np.testing.assert_allclose(
+                events,
+                [math.pi / 2 - abs(y[2, k]), normal, mode * (params.rbar * y[3, k] + 0.2)],
+                rtol=1e-12,
+                atol=1e-12,
+            )
 
 
 @pytest.mark.parametrize("params", [PAPER, MAST], ids=["fixed-in-y", "mast"])
@@ -68,14 +72,16 @@ def test_the_spatial_kernel_is_the_lagrange_route(params):
     rng = np.random.default_rng(12)
     for _ in range(20):
         t, omega, direction = rng.uniform(0, 20), rng.uniform(0.5, 2.5), rng.uniform(-1, 1)
-        state = np.concatenate([rng.uniform(-1, 1, 2), rng.uniform(-1.2, 1.2, 2),
-                                rng.uniform(-1.5, 1.5, 4)])  # fmt: skip
+        state = np.concatenate(
+            [rng.uniform(-1, 1, 2), rng.uniform(-1.2, 1.2, 2), rng.uniform(-1.5, 1.5, 4)]
+        )
         if not spatial.carrier_moves_in_y(params):
             state[[1, 5]] = 0.0
         p = kernels.spatial_parameters(params, omega, direction=direction)
         rates = kernel_call(kernels.derivatives, kernels.SPATIAL, p, t, state, 8)
-        acc = spatial.lagrange_accelerations(params, t, state[:4], state[4:], omega,
-                                             direction=direction)  # fmt: skip
+        acc = spatial.lagrange_accelerations(
+            params, t, state[:4], state[4:], omega, direction=direction
+        )
         if not spatial.carrier_moves_in_y(params):
             acc = [acc[0], 0.0, acc[2], acc[3]]
         np.testing.assert_allclose(rates[4:], acc, rtol=1e-11, atol=1e-11)

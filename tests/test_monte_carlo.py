@@ -37,9 +37,16 @@ def direct_sum(density, duration, seed, dt, cutoff):
     return np.cos(t[:, None] * omega + phase) @ amplitude
 
 
-@pytest.mark.parametrize(("duration", "dt", "cutoff"), [(20.0, 0.01, None), (33.3, 0.02, 40.0),
-                                                        (10.0, 0.05, 1.0), (10.0, 0.3, None),
-                                                        (10.05, 0.1, 20.0)])  # fmt: skip
+@pytest.mark.parametrize(
+    ("duration", "dt", "cutoff"),
+    [
+        (20.0, 0.01, None),
+        (33.3, 0.02, 40.0),
+        (10.0, 0.05, 1.0),
+        (10.0, 0.3, None),
+        (10.05, 0.1, 20.0),
+    ],
+)
 def test_spectral_sample_is_its_sum_of_cosines(duration, dt, cutoff):
     def density(omega):
         return 1.0 / (1.0 + (omega - 3.0) ** 2)
@@ -69,8 +76,9 @@ def test_monte_carlo_is_reproducible_bit_for_bit_and_on_an_executor():
 @pytest.mark.parametrize("load", [WIND, FIRM])
 def test_linear_monte_carlo_agrees_with_the_spectral_result(params, load):
     dt, duration = (0.05, 600.0) if load is WIND else (0.04, 300.0)
-    run = mc.monte_carlo(params, load, realisations=16, duration=duration, seed=4, dt=dt,
-                         model="linear")  # fmt: skip
+    run = mc.monte_carlo(
+        params, load, realisations=16, duration=duration, seed=4, dt=dt, model="linear"
+    )
     expected = mc.discrete_variances(params, load, duration=duration, dt=dt)
     for name, figure in RMS_OF.items():
         error = run.standard_error(figure)
@@ -91,8 +99,10 @@ def test_discrete_variances_are_the_spectral_integral_to_the_cutoff(params):
 
         modes = [m.frequency for m in loads.modal_damping(params)]
         points = sorted([0.0, *modes, cutoff])
-        total = sum(quad(integrand, a, b, limit=400, epsrel=1e-10)[0]
-                    for a, b in zip(points[:-1], points[1:], strict=True))  # fmt: skip
+        total = sum(
+            quad(integrand, a, b, limit=400, epsrel=1e-10)[0]
+            for a, b in zip(points[:-1], points[1:], strict=True)
+        )
         assert discrete[name] == pytest.approx(total, rel=2e-3), name
     whole = loads.wind_variances(params, WIND)  # to infinity: the acceleration's tail is lost
     assert discrete["x"] == pytest.approx(whole["x"], rel=2e-3)
@@ -154,8 +164,9 @@ def test_bad_input():
     with pytest.raises(ValueError, match="model must be one of"):
         mc.monte_carlo(PAPER, WIND, realisations=2, duration=100.0, seed=1, model="exact")
     with pytest.raises(ValueError, match="figure must be one of"):
-        mc.monte_carlo(PAPER, WIND, realisations=1, duration=100.0, seed=1,
-                       warm_up=10.0).mean("rms")  # fmt: skip
+        mc.monte_carlo(PAPER, WIND, realisations=1, duration=100.0, seed=1, warm_up=10.0).mean(
+            "rms"
+        )
     with pytest.raises(ValueError, match="mean_speed"):
         loads.DavenportWind(mean_speed=-5.0, drag_area=30.0, carrier_mass=2e5)
     with pytest.raises(ValueError, match="surface_drag"):
@@ -165,12 +176,21 @@ def test_bad_input():
 def test_davenports_peak_factor_against_the_monte_carlo_peaks():
     """The linear carrier's mean largest |x| over its RMS, from 48 realisations, against the
     peak factor with the up-crossing rate of its displacement (crossings of both signs)."""
-    run = mc.monte_carlo(PAPER, WIND, realisations=48, duration=700.0, seed=21, warm_up=100.0,
-                         dt=0.1, model="linear")  # fmt: skip
+    run = mc.monte_carlo(
+        PAPER,
+        WIND,
+        realisations=48,
+        duration=700.0,
+        seed=21,
+        warm_up=100.0,
+        dt=0.1,
+        model="linear",
+    )
     expected = mc.discrete_variances(PAPER, WIND, duration=700.0, dt=0.1)
     omega = (np.arange(7000) + 0.5) * math.pi / 700.0
     weights = np.abs(loads.force_transfer(PAPER, omega)["x"]) ** 2 * loads.wind_force_spectrum(
-        WIND, omega)  # fmt: skip
+        WIND, omega
+    )
     rate = math.sqrt(np.sum(omega**2 * weights) / np.sum(weights)) / (2 * math.pi)
     factor = loads.peak_factor(rate, 600.0)
     ratio = run.mean("x_peak") / math.sqrt(expected["x"])

@@ -56,8 +56,10 @@ def test_the_band_holds_the_fixed_points_and_peaks_with_their_margins(params):
     points = [omega1, omega2, *(p.omega for p in bva_lib.linear_peaks(params))]
     assert 0 < low <= min(points) - 0.75 * spread and high >= max(points) + 1.1 * spread
     assert high - low < 2.2 * (max(points) - min(points) + 1.85 * spread)  # rounding: small
-    step = max(abs(math.remainder(end, 10.0 ** math.floor(math.log10((high - low) / 40))))
-               for end in (low, high))  # fmt: skip
+    step = max(
+        abs(math.remainder(end, 10.0 ** math.floor(math.log10((high - low) / 40))))
+        for end in (low, high)
+    )
     assert step < 1e-9  # the ends are round numbers
 
 
@@ -104,8 +106,9 @@ def test_status_spans():
 
 
 def test_response_notes_tell_leaving_the_domain_from_a_failed_solver():
-    failed = bva_lib.frequency_response(PAPER, np.linspace(1.15, 1.4, 6), max_iter=1,
-                                        check_from_rest=False)  # fmt: skip
+    failed = bva_lib.frequency_response(
+        PAPER, np.linspace(1.15, 1.4, 6), max_iter=1, check_from_rest=False
+    )
     (note,) = response_notes(failed)
     assert "the solver found no periodic solution at 6 of 6" in note and "1.15–1.4 rad/s" in note
     assert "domain" not in note
@@ -126,12 +129,14 @@ def _decay_rate_by_simulation(params):
         return np.concatenate([y[2:], -inverse @ (damping @ y[2:] + stiffness @ y[:2])])
 
     t = np.linspace(0, 600, 60001)
-    y = solve_ivp(free, (0, 600), [1.0, 1.0, 0, 0], t_eval=t, method="DOP853", rtol=1e-11,
-                  atol=1e-20).y  # fmt: skip
+    y = solve_ivp(
+        free, (0, 600), [1.0, 1.0, 0, 0], t_eval=t, method="DOP853", rtol=1e-11, atol=1e-20
+    ).y
     size = np.log(np.sum(y**2, axis=0))  # ~ -2 sigma t once the slowest mode is alone
     windows = range(20000, 58000, 2000)  # the largest value in each 20 s from t = 200 s
-    tops = np.array([(t[i + np.argmax(size[i : i + 2000])], size[i : i + 2000].max())
-                     for i in windows])  # fmt: skip
+    tops = np.array(
+        [(t[i + np.argmax(size[i : i + 2000])], size[i : i + 2000].max()) for i in windows]
+    )
     return -np.polyfit(tops[:, 0], tops[:, 1], 1)[0] / 2
 
 

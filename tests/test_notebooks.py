@@ -96,10 +96,13 @@ def test_page_faults_are_found(tmp_path):
         "stderr": {"output_type": "stream", "name": "stderr", "text": ["oops"]},
         "warning": {**clean, "text": ["RuntimeWarning: overflow"]},
         "nan": {**clean, "text": ["mu_max = nan"]},
-        "bar": {"output_type": "display_data", "metadata": {},
-                "data": {"text/plain": "levels:  40%|####      | 2/5 [00:03<00:04, 1.5s/it]"}},
+        "bar": {
+            "output_type": "display_data",
+            "metadata": {},
+            "data": {"text/plain": "levels:  40%|####      | 2/5 [00:03<00:04, 1.5s/it]"},
+        },
         "error": {"output_type": "error", "ename": "IndexError", "evalue": "x", "traceback": []},
-    }  # fmt: skip
+    }
     stray = {"cell_type": "code", "outputs": [clean], "metadata": {"tags": ["hide-input"]}}
     path = tmp_path / "stray.ipynb"
     path.write_text(json.dumps({"cells": [stray], "metadata": {}}))
@@ -119,8 +122,9 @@ def _notebook(path, sources):
     path.parent.mkdir(exist_ok=True)
     kernel = {"name": "python3", "display_name": "Python 3", "language": "python"}
     metadata = {"kernelspec": kernel}
-    path.write_text(json.dumps({"cells": cells, "metadata": metadata, "nbformat": 4,
-                                "nbformat_minor": 5}))  # fmt: skip
+    path.write_text(
+        json.dumps({"cells": cells, "metadata": metadata, "nbformat": 4, "nbformat_minor": 5})
+    )
     return path
 
 
@@ -159,13 +163,19 @@ def test_notebooks_run_two_at_a_time_get_their_own_parameters_and_no_progress_ba
         cells["cells"][0]["metadata"]["tags"] = ["parameters"]
         notebook.write_text(json.dumps(cells))
     paths = build_book.execute_notebooks(
-        tmp_path / "out", notebooks=notebooks, quiet=True, jobs=2,
+        tmp_path / "out",
+        notebooks=notebooks,
+        quiet=True,
+        jobs=2,
         parameters=lambda notebook: {"x": int(notebook.name[1])},
-    )  # fmt: skip
+    )
     printed = [
-        "".join(o["text"]) for path in paths for c in load(path)["cells"]
-        for o in c.get("outputs", []) if o.get("name") == "stdout"
-    ]  # fmt: skip
+        "".join(o["text"])
+        for path in paths
+        for c in load(path)["cells"]
+        for o in c.get("outputs", [])
+        if o.get("name") == "stdout"
+    ]
     assert printed == ["1 1\n", "1 2\n", "1 3\n"]  # headless, each its own parameters
 
 
@@ -184,8 +194,9 @@ def test_a_notebook_is_reused_only_when_source_and_parameters_are_the_same(build
         return "".join("".join(o["text"]) for o in outputs if o.get("name") == "stdout")
 
     def again(folder, **options):
-        (path,) = build_book.execute_notebooks(tmp_path / folder, notebooks=[source], quiet=True,
-                                               reuse=tmp_path / "a", **options)  # fmt: skip
+        (path,) = build_book.execute_notebooks(
+            tmp_path / folder, notebooks=[source], quiet=True, reuse=tmp_path / "a", **options
+        )
         return path
 
     assert pid(again("b")) == pid(first)  # copied, not run: the same kernel's output
@@ -316,8 +327,9 @@ def test_results_page_lists_every_paper_value_with_glued_numbers(
         assert row, f"paper value {key} is missing from book/results.md"
         cells = [c.strip() for c in row.split("|")]
         assert cells[2] == f"{value.value} {value.unit}".strip(), (key, cells[2])
-    pasted = re.findall(r"executed/(\w+)\.ipynb::((?:paper|nonlinear)_\w+?):([.+\w]+)`",
-                        comparison)  # fmt: skip
+    pasted = re.findall(
+        r"executed/(\w+)\.ipynb::((?:paper|nonlinear)_\w+?):([.+\w]+)`", comparison
+    )
     ours = [(d, n, f) for d, n, f in pasted if not n.endswith(("_diff", "_agrees"))]
     assert len(ours) == len(rows) == len(PAPER_VALUES)
     for doc, name, fmt in ours:
@@ -336,8 +348,9 @@ def test_results_page_lists_every_paper_value_with_glued_numbers(
         assert format(value, fmt) in page and format(diff, "+.2e") in page, (doc, name)
 
 
-def test_results_page_claims_figures_and_nonlinear_numbers(built_site, executed_notebooks,
-                                                           build_book):  # fmt: skip
+def test_results_page_claims_figures_and_nonlinear_numbers(
+    built_site, executed_notebooks, build_book
+):
     """The paper's claims in words, judged by a second route; its figures; no verdict on
     the nonlinear numbers the paper never computed."""
     import numpy as np
@@ -435,7 +448,7 @@ def test_computation_is_collapsed_and_the_checks_are_left_out_of_the_page(path):
         if any(line.lstrip().startswith("assert") for line in lines) and all(
             line.lstrip().startswith(("assert", "if ", "for ")) or line.startswith("        ")
             for line in lines
-        ):  # fmt: skip
+        ):
             assert "remove-cell" in tags, (path.stem, source[:80])
         elif len(lines) > 6 or "plt.show" in source:
             assert "hide-input" in tags, (path.stem, source[:80])

@@ -10,8 +10,9 @@ def test_a_changed_kernel_source_removes_the_cached_code_that_calls_it(tmp_path)
     source.write_text("x = 1\n")
     cache.mkdir()
     base = "ball_balance._follow-100.py311"  # how Numba names a function's cache files
-    dispatcher = SimpleNamespace(_cache=SimpleNamespace(
-        _cache_path=str(cache), _impl=SimpleNamespace(filename_base=base)))  # fmt: skip
+    dispatcher = SimpleNamespace(
+        _cache=SimpleNamespace(_cache_path=str(cache), _impl=SimpleNamespace(filename_base=base))
+    )
     compiled = [cache / f"{base}.nbi", cache / f"{base}.1.nbc", cache / f"{base}.2.nbc"]
     other = cache / "ball_balance._newton-50.py311.nbi"  # another function's: kept
     for path in [*compiled, other]:
@@ -39,8 +40,9 @@ def test_the_stale_code_is_looked_for_where_numba_keeps_it(tmp_path):
         "print(dop853._run._cache._cache_path)\n"
     )
     env = dict(__import__("os").environ, NUMBA_CACHE_DIR=str(tmp_path))
-    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
-                         text=True, check=True).stdout.split()  # fmt: skip
+    out = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
     assert all(path.startswith(str(tmp_path)) for path in out)
     stamps = {p.name.split("-")[0] for p in tmp_path.rglob("*.kernels.sha256")}
     assert {"ball_balance._follow", "ball_balance._newton", "dop853._run"} <= stamps

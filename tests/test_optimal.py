@@ -34,8 +34,9 @@ def dense_peak(params, span=(0.5, 1.6), n=200001):
 def test_equivalent_tmd_has_the_same_afc(params):
     omega = np.linspace(0.05, 3, 3001) * params.omega0
     tmd = equivalent_tmd(params)
-    np.testing.assert_allclose(tmd_amplitude(tmd, params.f0, omega),
-                               linear_amplitude(params, omega), rtol=1e-11)  # fmt: skip
+    np.testing.assert_allclose(
+        tmd_amplitude(tmd, params.f0, omega), linear_amplitude(params, omega), rtol=1e-11
+    )
     rbar, n_eta = from_tmd(params, tmd.frequency_ratio, tmd.absorber_damping)
     assert (rbar, n_eta) == pytest.approx((params.rbar, params.n_eta), rel=1e-12)
 
@@ -79,8 +80,9 @@ def test_mean_square_equals_the_integral_of_the_afc(params):
         return abs(linear_response(params, w)[0] / params.f0) ** 2
 
     peaks = [params.omega0 * s for s in (0.8, 0.9, 1.0, 1.1, 1.2)]
-    integral = quad(integrand, 0, 10 * params.omega0, points=peaks, limit=500, epsabs=0,
-                    epsrel=1e-11)[0]  # fmt: skip
+    integral = quad(
+        integrand, 0, 10 * params.omega0, points=peaks, limit=500, epsabs=0, epsrel=1e-11
+    )[0]
     tail = quad(integrand, 10 * params.omega0, np.inf, epsabs=0, epsrel=1e-10)[0]
     assert mean_square_response(params) == pytest.approx((integral + tail) / math.pi, rel=1e-8)
 
@@ -100,14 +102,20 @@ def numerical_h_infinity_tmd(mu):
 
     def peak(v):
         tmd = dataclasses.replace(
-            equivalent_tmd(PAPER), mass_ratio=mu, primary_frequency=1.0, primary_damping=0.0,
-            frequency_ratio=v[0], absorber_damping=v[1], force_scale=1.0,
-        )  # fmt: skip
+            equivalent_tmd(PAPER),
+            mass_ratio=mu,
+            primary_frequency=1.0,
+            primary_damping=0.0,
+            frequency_ratio=v[0],
+            absorber_damping=v[1],
+            force_scale=1.0,
+        )
         return float(np.max(tmd_amplitude(tmd, 1.0, omega)))
 
     start = [1 / (1 + mu), math.sqrt(3 * mu / (8 * (1 + mu)))]
-    result = minimize(peak, start, method="Nelder-Mead",
-                      options={"xatol": 1e-9, "fatol": 1e-12, "maxiter": 4000})  # fmt: skip
+    result = minimize(
+        peak, start, method="Nelder-Mead", options={"xatol": 1e-9, "fatol": 1e-12, "maxiter": 4000}
+    )
     return result.x, result.fun
 
 

@@ -223,37 +223,74 @@ def test_values_at_the_edges_of_the_ranges_are_accepted(change):
 @pytest.mark.parametrize(
     ("change", "fragments"),
     [
-        ({"omega0": 0.049, "n_x": 0.0049, "rbar": rbar_for(0.049), "n_eta": 0.0},
-         ["omega0 = 0.049 rad/s (the carrier's natural frequency) is outside the range of a "
-          "real structure: need 0.05 <= omega0 <= 50 rad/s"]),
+        (
+            {"omega0": 0.049, "n_x": 0.0049, "rbar": rbar_for(0.049), "n_eta": 0.0},
+            [
+                "omega0 = 0.049 rad/s (the carrier's natural frequency) is outside the range of a "
+                "real structure: need 0.05 <= omega0 <= 50 rad/s"
+            ],
+        ),
         ({"omega0": 1e9}, ["omega0 = 1e+09 rad/s", "need 0.05 <= omega0 <= 50 rad/s"]),
-        ({"nu": 0.0005}, ["nu = 0.0005 (the mass ratio m/M) is outside the range of a real "
-                          "structure: need 0.001 <= nu <= 0.3 (or 0: no ball)"]),
+        (
+            {"nu": 0.0005},
+            [
+                "nu = 0.0005 (the mass ratio m/M) is outside the range of a real "
+                "structure: need 0.001 <= nu <= 0.3 (or 0: no ball)"
+            ],
+        ),
         ({"nu": 0.31}, ["nu = 0.31 ", "need 0.001 <= nu <= 0.3"]),
         ({"nu": 5.0}, ["nu = 5 "]),
-        ({"n_x": 0.27}, ["n_x/omega0 = 0.2077 (the carrier's damping ratio) is outside the "
-                         "range of a real structure: need ", " <= n_x/omega0 <= 0.2, that is ",
-                         " <= n_x <= 0.26 1/s"]),
-        ({"f0": 0.31 * 9.81}, ["f0/g = 0.31 (the force per carrier weight) is outside the range "
-                               "of a real structure: need 0 <= f0/g <= 0.3, that is "
-                               "f0 <= 2.943 m/s^2"]),
-        ({"rbar": rbar_for(OMEGA_ABS["low"]) * 1.01},
-         ["omega_abs/omega0 = 0.199 (the ball's frequency sqrt(g/(1.4 rbar)) over the carrier's)",
-          "need 0.2 <= omega_abs/omega0 <= 5, that is 0.166 m <= rbar <= 104 m for this omega0"]),
-        ({"rbar": rbar_for(OMEGA_ABS["high"]) * 0.99},
-         ["omega_abs/omega0 = 5.025 ", "0.166 m <= rbar <= 104 m"]),
-        ({"n_eta": 1.4 * math.sqrt(9.81 / (1.4 * 4.559)) * 1.01},
-         ["n_eta/(1.4 omega_abs) = 1.01 (the absorber's damping ratio)",
-          "need 0.0001 <= n_eta/(1.4 omega_abs) <= 1, that is 0.000174 <= n_eta <= 1.74 1/s "
-          "for this rbar"]),
-        ({"g": 9.69}, ["g = 9.69 m/s^2 (the gravitational acceleration) is outside the range of "
-                       "a real structure: need 9.7 <= g <= 9.9 m/s^2"]),
+        (
+            {"n_x": 0.27},
+            [
+                "n_x/omega0 = 0.2077 (the carrier's damping ratio) is outside the "
+                "range of a real structure: need ",
+                " <= n_x/omega0 <= 0.2, that is ",
+                " <= n_x <= 0.26 1/s",
+            ],
+        ),
+        (
+            {"f0": 0.31 * 9.81},
+            [
+                "f0/g = 0.31 (the force per carrier weight) is outside the range "
+                "of a real structure: need 0 <= f0/g <= 0.3, that is "
+                "f0 <= 2.943 m/s^2"
+            ],
+        ),
+        (
+            {"rbar": rbar_for(OMEGA_ABS["low"]) * 1.01},
+            [
+                "omega_abs/omega0 = 0.199 (the ball's frequency sqrt(g/(1.4 rbar)) "
+                "over the carrier's)",
+                "need 0.2 <= omega_abs/omega0 <= 5, that is 0.166 m <= rbar <= 104 m "
+                "for this omega0",
+            ],
+        ),
+        (
+            {"rbar": rbar_for(OMEGA_ABS["high"]) * 0.99},
+            ["omega_abs/omega0 = 5.025 ", "0.166 m <= rbar <= 104 m"],
+        ),
+        (
+            {"n_eta": 1.4 * math.sqrt(9.81 / (1.4 * 4.559)) * 1.01},
+            [
+                "n_eta/(1.4 omega_abs) = 1.01 (the absorber's damping ratio)",
+                "need 0.0001 <= n_eta/(1.4 omega_abs) <= 1, that is 0.000174 <= n_eta <= 1.74 1/s "
+                "for this rbar",
+            ],
+        ),
+        (
+            {"g": 9.69},
+            [
+                "g = 9.69 m/s^2 (the gravitational acceleration) is outside the range of "
+                "a real structure: need 9.7 <= g <= 9.9 m/s^2"
+            ],
+        ),
         ({"g": 1.62}, ["g = 1.62 m/s^2"]),
         ({"omega0_y": 0.04}, ["omega0_y = 0.04 rad/s", "need 0.05 <= omega0_y <= 50 rad/s"]),
         ({"omega0_y": 1.3, "n_y": 0.27}, ["n_y/omega0_y = 0.2077 ", "that is n_y <= 0.26 1/s"]),
     ],
     ids=lambda value: repr(value)[:40],
-)  # fmt: skip
+)
 def test_values_no_real_structure_has_are_refused_naming_the_range(change, fragments):
     # a Params made in code may go beyond the ranges (the book's theoretical limits) ...
     p = Params(**{**VALID, **change})
@@ -277,8 +314,9 @@ def test_the_ranges_hold_on_every_way_to_a_system():
     with pytest.raises(ValueError, match="a structure must give f0 or f0_g or force_n"):
         structure_from({"omega0": 1.3, "nu": 0.05, "n_x": 0.03})
     with pytest.raises(ValueError, match="outside the range of a real structure"):
-        structure_from({"omega0": 1.3, "nu": 0.05, "n_x": 0.03, "f0_g": 0.03, "rbar": 500.0,
-                        "n_eta": 0.1})  # fmt: skip
+        structure_from(
+            {"omega0": 1.3, "nu": 0.05, "n_x": 0.03, "f0_g": 0.03, "rbar": 500.0, "n_eta": 0.1}
+        )
 
 
 def test_the_old_entrances_are_gone_from_params():

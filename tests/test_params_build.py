@@ -18,8 +18,13 @@ SITE = other_books.SITE  # the tall tower with the ball radius a user first thin
 def default_book_state():
     """Modification times of the default book's generated files (if they exist)."""
     folders = [ROOT / "book" / "executed", ROOT / "_build" / "html"]
-    return {p: p.stat().st_mtime_ns for folder in folders if folder.exists()
-            for p in folder.rglob("*") if p.is_file()}  # fmt: skip
+    return {
+        p: p.stat().st_mtime_ns
+        for folder in folders
+        if folder.exists()
+        for p in folder.rglob("*")
+        if p.is_file()
+    }
 
 
 BEFORE = default_book_state()  # taken at collection, before any parameter build
@@ -47,8 +52,10 @@ def test_bad_parameter_file_stops_before_any_notebook(tmp_path, text, message):
     bad.write_text(text)
     run = subprocess.run(
         [sys.executable, str(ROOT / "scripts" / "build_book.py"), "--params", str(bad)],
-        capture_output=True, text=True, cwd=ROOT,
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert run.returncode == 2
     assert message in run.stderr and "no notebook was run" in run.stderr
     assert "executed" not in run.stdout

@@ -6,8 +6,9 @@ from bva_lib.book import progress as progress_module
 from bva_lib.book.progress import HEADLESS, headless, progress
 
 
-@pytest.mark.parametrize(("value", "off"), [(None, False), ("", False), ("0", False),
-                                            ("1", True), ("yes", True)])  # fmt: skip
+@pytest.mark.parametrize(
+    ("value", "off"), [(None, False), ("", False), ("0", False), ("1", True), ("yes", True)]
+)
 def test_headless_is_any_value_but_empty_or_zero(monkeypatch, value, off):
     if value is None:
         monkeypatch.delenv(HEADLESS, raising=False)

@@ -49,8 +49,15 @@ def command_lines(block):
 
 def run(argv, timeout=600):
     environment = os.environ | {"PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}"}
-    return subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, timeout=timeout,
-                          env=environment, check=False)  # fmt: skip
+    return subprocess.run(
+        argv,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=environment,
+        check=False,
+    )
 
 
 def test_the_readme_has_blocks_of_each_kind():

@@ -90,7 +90,8 @@ def test_linear_response_in_steady_state_is_the_transfer_function(params):
     for name in ("x", "eta", "absolute_acceleration"):
         expected = np.abs(transfer[name][0]) * amplitude
         assert np.max(np.abs(getattr(run, name)[last])) == pytest.approx(
-            expected, rel=2e-3 + 10 * decay), name  # fmt: skip
+            expected, rel=2e-3 + 10 * decay
+        ), name
 
 
 @pytest.mark.parametrize("params", SYSTEMS)

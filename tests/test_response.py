@@ -64,11 +64,16 @@ def test_harmonic_balance_jacobian_by_finite_differences():
     z = hb.linear_guess(2.1) + np.random.default_rng(0).normal(scale=0.01, size=2 * hb.nc)
     _, J, dR = hb.residual(z, 2.1, jacobian=True)
     h = 1e-6
-    J_fd = np.array([(hb.residual(z + h * e, 2.1) - hb.residual(z - h * e, 2.1)) / (2 * h)
-                     for e in np.eye(len(z))]).T  # fmt: skip
+    J_fd = np.array(
+        [
+            (hb.residual(z + h * e, 2.1) - hb.residual(z - h * e, 2.1)) / (2 * h)
+            for e in np.eye(len(z))
+        ]
+    ).T
     np.testing.assert_allclose(J, J_fd, atol=1e-7)
-    np.testing.assert_allclose(dR, (hb.residual(z, 2.1 + h) - hb.residual(z, 2.1 - h)) / (2 * h),
-                               atol=1e-7)  # fmt: skip
+    np.testing.assert_allclose(
+        dR, (hb.residual(z, 2.1 + h) - hb.residual(z, 2.1 - h)) / (2 * h), atol=1e-7
+    )
 
 
 @pytest.mark.parametrize(("params", "omega"), [(PAPER, 1.3641441), (OTHER, 2.0)])
@@ -85,8 +90,9 @@ def test_floquet_multipliers_against_integrated_monodromy(params, omega):
     period, h = 2 * math.pi / omega, 1e-6
 
     def flow(y):
-        return solve_ivp(rhs, (0, period), y, args=(params, omega), method="DOP853",
-                         rtol=1e-12, atol=1e-14).y[:, -1]  # fmt: skip
+        return solve_ivp(
+            rhs, (0, period), y, args=(params, omega), method="DOP853", rtol=1e-12, atol=1e-14
+        ).y[:, -1]
 
     np.testing.assert_allclose(flow(y0), y0, atol=1e-8)  # it is periodic
     monodromy = np.array([(flow(y0 + h * e) - flow(y0 - h * e)) / (2 * h) for e in np.eye(4)]).T
@@ -206,8 +212,13 @@ def test_stability_only_where_it_decides_gives_the_same_response(params):
     omega = np.linspace(0.8 * params.omega0, 1.3 * params.omega0, 41)
     full = frequency_response(params, omega, check_from_rest=False)
     lazy = frequency_response(params, omega, check_from_rest=False, stability="choice")
-    for field in ("x_amplitude", "eta_amplitude", "mu_max", "normal_min",
-                  "out_of_plane_multiplier"):  # fmt: skip
+    for field in (
+        "x_amplitude",
+        "eta_amplitude",
+        "mu_max",
+        "normal_min",
+        "out_of_plane_multiplier",
+    ):
         np.testing.assert_array_equal(getattr(lazy, field), getattr(full, field))
     assert list(lazy.status) == list(full.status) and lazy.messages == full.messages
     assert full.stability_known.all()
@@ -222,8 +233,7 @@ def test_stability_only_where_it_decides_gives_the_same_response(params):
                 np.testing.assert_array_equal(a.multipliers, b.multipliers)
     # whether a stable orbit leaves the plane (nonlinear_peak(..., planar=True)) is known
     leaves = [[o.stable and not o.planar_stable for o in orbits] for orbits in full.orbits]
-    assert leaves == [[o.stable and not o.planar_stable for o in orbits]
-                      for orbits in lazy.orbits]  # fmt: skip
+    assert leaves == [[o.stable and not o.planar_stable for o in orbits] for orbits in lazy.orbits]
     if params is FOLDING:
         assert lazy.coexisting.any() and not known.all()
     if params is PAPER:  # near 1.32 rad/s the planar orbit is unstable out of its plane
@@ -243,8 +253,9 @@ def test_stability_choice_is_checked_and_complete_when_integrating_from_rest():
 def test_with_stability_gives_the_multipliers_of_a_full_description():
     omega = np.array([1.1, 1.25, 1.4])
     with_floquet, without = HarmonicBalance(PAPER), HarmonicBalance(PAPER, stability=False)
-    z = np.array([with_floquet.solve_batch([w], with_floquet.linear_guess(w)[None])[0].x
-                  for w in omega])  # fmt: skip
+    z = np.array(
+        [with_floquet.solve_batch([w], with_floquet.linear_guess(w)[None])[0].x for w in omega]
+    )
     described = with_floquet.orbits(z, omega)
     bare = without.orbits(z, omega)
     assert all(not o.stable and np.isnan(o.multipliers).all() for o in bare)

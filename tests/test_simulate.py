@@ -152,8 +152,16 @@ def detachment_time_by_solve_ivp(params, omega):
         return math.cos(y[2]) + (acc[1] * math.sin(y[2]) + params.rbar * y[3] ** 2) / params.g
 
     normal.terminal, normal.direction = True, -1
-    run = solve_ivp(rhs, (0, 200), [0, 0, 0, 0], args=(params, omega), method="DOP853",
-                    rtol=1e-11, atol=1e-13, events=normal)  # fmt: skip
+    run = solve_ivp(
+        rhs,
+        (0, 200),
+        [0, 0, 0, 0],
+        args=(params, omega),
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-13,
+        events=normal,
+    )
     return run.t_events[0][0]
 
 

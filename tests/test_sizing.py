@@ -28,8 +28,9 @@ def test_sizing_from_mass_and_density():
     # / 1.4 to second order in the swing, omega near omega_abs
     lowest, highest = (1 + d.ball_angle**2 * k / 1.4 for k in (0.8, 1.3))
     assert lowest < d.normal_max < highest
-    contact = design.hertz_contact(d.normal_max * d.ball_mass * PAPER.g, d.ball_radius,
-                                   d.cavity_radius)  # fmt: skip
+    contact = design.hertz_contact(
+        d.normal_max * d.ball_mass * PAPER.g, d.ball_radius, d.cavity_radius
+    )
     assert (
         d.contact_pressure == contact.max_pressure and d.contact_radius == contact.contact_radius
     )
@@ -175,9 +176,12 @@ def test_a_conforming_seat_spreads_the_contact():
 
 @pytest.mark.parametrize(
     ("arguments", "named"),
-    [((-1.0, 0.5, 1.0), "normal_force"), ((1.0, 0.5, 0.5), "cavity_radius"),
-     ((1.0, 0.0, 1.0), "ball_radius")],
-)  # fmt: skip
+    [
+        ((-1.0, 0.5, 1.0), "normal_force"),
+        ((1.0, 0.5, 0.5), "cavity_radius"),
+        ((1.0, 0.0, 1.0), "ball_radius"),
+    ],
+)
 def test_hertz_contact_bad_input(arguments, named):
     with pytest.raises(ValueError, match=named):
         design.hertz_contact(*arguments)

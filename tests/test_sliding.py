@@ -41,8 +41,9 @@ def test_too_little_friction_slips():
     # while sticking the friction stays within mu_s R_N, while slipping it is mu_k R_N
     stick, slip = ~run.slipping, run.slipping
     assert np.all(np.abs(run.tangential[stick]) <= mu_s * run.normal[stick] + 1e-9)
-    np.testing.assert_allclose(np.abs(run.tangential[slip]), 0.8 * mu_s * run.normal[slip],
-                               rtol=1e-9)  # fmt: skip
+    np.testing.assert_allclose(
+        np.abs(run.tangential[slip]), 0.8 * mu_s * run.normal[slip], rtol=1e-9
+    )
     np.testing.assert_allclose(run.slip_velocity[stick], 0, atol=1e-12)
     # friction opposes the slip
     assert np.all(run.tangential[slip] * run.slip_velocity[slip] <= 1e-12)
@@ -51,8 +52,9 @@ def test_too_little_friction_slips():
 def test_without_friction_the_spin_is_constant_and_the_ball_a_frictionless_particle():
     # carrier at rest (no ball mass effect, no force), undamped ball, small swing
     p = Params(omega0=1.0, nu=0.0, n_x=0.0, f0=0.0, rbar=2.0, n_eta=0.0)
-    run = simulate_sliding(p, 1.0, 60.0, 0.0, 0.0, y0=(0, 0, 0.01, 0), spin0=0.37,
-                           samples_per_period=4000)  # fmt: skip
+    run = simulate_sliding(
+        p, 1.0, 60.0, 0.0, 0.0, y0=(0, 0, 0.01, 0), spin0=0.37, samples_per_period=4000
+    )
     np.testing.assert_allclose(run.spin, 0.37, rtol=0, atol=1e-12)
     assert run.slipping.all() and not run.transitions
     # period from the downward zero crossings of eta, against sqrt(g / rbar)

@@ -37,8 +37,17 @@ def quake(params, peak, *, duration=30.0, dt=0.01, seed=3):
 def test_steps_keep_the_record_grid_from_a_start_between_samples():
     p = kernels.parameters(PAPER, 1.0, record=(kernels.GROUND, 0.0, 0.02, np.ones(400)))
     for start in (0.013, 0.04, 0.04 + 1e-13, 0.06 - 1e-13):
-        run = dop853.run(kernels.ROLLING, p, 2, (start, 6.5), np.zeros(4), rtol=1e-9,
-                         atol=1e-12, breaks=0.02, break_origin=0.0)  # fmt: skip
+        run = dop853.run(
+            kernels.ROLLING,
+            p,
+            2,
+            (start, 6.5),
+            np.zeros(4),
+            rtol=1e-9,
+            atol=1e-12,
+            breaks=0.02,
+            break_origin=0.0,
+        )
         index = run.ts / 0.02
         on_grid = np.isclose(index, np.round(index), rtol=0, atol=1e-6)
         assert on_grid[1:].sum() >= (6.5 - start) / 0.02 - 1  # a step ends at every sample
@@ -46,8 +55,17 @@ def test_steps_keep_the_record_grid_from_a_start_between_samples():
         assert np.all(index[1:] <= k + 1 + 1e-6)  # and none crosses one
         assert np.all(np.diff(run.ts) > 1e-12)  # no sliver step at a start on the grid
     with pytest.raises(ValueError, match="break_origin"):
-        dop853.run(kernels.ROLLING, p, 2, (0.0, 1.0), np.zeros(4), rtol=1e-9, atol=1e-12,
-                   breaks=0.02, break_origin=math.inf)  # fmt: skip
+        dop853.run(
+            kernels.ROLLING,
+            p,
+            2,
+            (0.0, 1.0),
+            np.zeros(4),
+            rtol=1e-9,
+            atol=1e-12,
+            breaks=0.02,
+            break_origin=math.inf,
+        )
 
 
 @pytest.mark.parametrize("params", SYSTEMS)
@@ -60,8 +78,12 @@ def test_with_ample_friction_it_is_the_rolling_response(params):
     scale = np.max(np.abs(rolling.x))
     np.testing.assert_allclose(sliding.x, rolling.x, rtol=0, atol=1e-8 * scale)
     np.testing.assert_allclose(sliding.eta, rolling.eta, rtol=0, atol=1e-8)
-    np.testing.assert_allclose(sliding.absolute_acceleration, rolling.absolute_acceleration,
-                               rtol=0, atol=1e-7 * record.peak)  # fmt: skip
+    np.testing.assert_allclose(
+        sliding.absolute_acceleration,
+        rolling.absolute_acceleration,
+        rtol=0,
+        atol=1e-7 * record.peak,
+    )
     np.testing.assert_allclose(sliding.mu, np.abs(rolling.mu), rtol=1e-7, atol=1e-12)
     np.testing.assert_allclose(sliding.spin, -params.rbar * sliding.y[3], rtol=0, atol=1e-15)
 
@@ -91,9 +113,18 @@ def test_segments_keep_the_record_grid_and_rolling_keeps_its_constraint():
     need = records.response_to(params, record).peaks.mu_max
     mu_s = 0.5 * need
     options = {"rtol": 1e-10, "atol": 1e-12, "method": "DOP853"}
-    run = sliding._hybrid(params, params.omega0, (0.0, 30.0), np.zeros(5), sliding.STICK,
-                          mu_s=mu_s, mu_k=0.8 * mu_s, options=options, max_transitions=1000,
-                          record=record.kernel_record())  # fmt: skip
+    run = sliding._hybrid(
+        params,
+        params.omega0,
+        (0.0, 30.0),
+        np.zeros(5),
+        sliding.STICK,
+        mu_s=mu_s,
+        mu_k=0.8 * mu_s,
+        options=options,
+        max_transitions=1000,
+        record=record.kernel_record(),
+    )
     assert len(run.segments) > 4
     for start, end, solution, mode in run.segments[1:]:
         assert not np.isclose(start / record.dt, round(start / record.dt), rtol=0, atol=1e-6)

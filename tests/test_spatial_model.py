@@ -21,8 +21,9 @@ def lagrange_run(params, omega, y0, t_eval, **options):
 @pytest.mark.slow
 def test_a_planar_start_is_the_planar_model():
     t = np.linspace(0, 60, 301)
-    planar = solve_ivp(bva_lib.rhs, (0, 60), [0.01, 0, 0.2, 0], args=(PAPER, 1.3), t_eval=t,
-                       **TIGHT)  # fmt: skip
+    planar = solve_ivp(
+        bva_lib.rhs, (0, 60), [0.01, 0, 0.2, 0], args=(PAPER, 1.3), t_eval=t, **TIGHT
+    )
     for params in (PAPER, TOWER):  # a y-carrier stays at rest: nothing pushes it off the plane
         run = lagrange_run(params, 1.3, [0.01, 0, 0.2, 0, 0, 0, 0, 0], t)
         np.testing.assert_allclose(run.y[[0, 4, 2, 6]], planar.y, rtol=0, atol=1e-10)
@@ -64,8 +65,9 @@ def test_energy_balance(params):
 def test_planar_energy_and_contact_force_are_the_planar_model_s():
     x, xd, eta, etad = 0.01, 0.3, 0.2, -0.2
     state = [x, 0, eta, 0, xd, 0, etad, 0]
-    assert spatial.energy(PAPER, state) == pytest.approx(bva_lib.energy(PAPER, [x, xd, eta, etad]),
-                                                         rel=1e-14)  # fmt: skip
+    assert spatial.energy(PAPER, state) == pytest.approx(
+        bva_lib.energy(PAPER, [x, xd, eta, etad]), rel=1e-14
+    )
     normal, tangential, friction = spatial.contact_force(PAPER, 1.0, state, 1.3)
     x_dd, eta_dd = bva_lib.accelerations(PAPER, 1.0, [x, xd, eta, etad], 1.3)
     planar_normal = bva_lib.normal_reaction(PAPER, eta, etad, x_dd)
@@ -104,8 +106,11 @@ def test_out_of_plane_linearisation_is_the_spatial_model_s(params):
     assert max(in_plane) < 1e-10
 
 
-@pytest.mark.parametrize(("params", "omega"), [(PAPER, 1.2), (PAPER, 1.32), (TOWER, 1.32)],
-                         ids=["stable", "unstable", "tower"])  # fmt: skip
+@pytest.mark.parametrize(
+    ("params", "omega"),
+    [(PAPER, 1.2), (PAPER, 1.32), (TOWER, 1.32)],
+    ids=["stable", "unstable", "tower"],
+)
 @pytest.mark.slow
 def test_out_of_plane_multipliers_against_the_growth_in_time(params, omega):
     """The Floquet multipliers against a small perturbation grown in the full spatial model."""
@@ -120,10 +125,18 @@ def test_out_of_plane_multipliers_against_the_growth_in_time(params, omega):
     periods = 80
     start = [x[0], 0, eta[0], 1e-7, xd[0], 0, etad[0], 0]
     t = np.arange(periods + 1) * period
-    run = solve_ivp(spatial.scalar_lagrange_rhs(params, omega), (0, t[-1]), start, t_eval=t,
-                    method="DOP853", rtol=1e-11, atol=1e-15)  # fmt: skip
-    size = np.linalg.norm(run.y[[1, 3, 5, 7]] * np.array([[1], [1], [1 / omega], [1 / omega]]),
-                          axis=0)  # fmt: skip
+    run = solve_ivp(
+        spatial.scalar_lagrange_rhs(params, omega),
+        (0, t[-1]),
+        start,
+        t_eval=t,
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-15,
+    )
+    size = np.linalg.norm(
+        run.y[[1, 3, 5, 7]] * np.array([[1], [1], [1 / omega], [1 / omega]]), axis=0
+    )
     growth = (size[-1] / size[-41]) ** (1 / 40)
     assert growth == pytest.approx(largest, rel=2e-2)
 

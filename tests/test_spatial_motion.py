@@ -28,7 +28,7 @@ def test_frequency_response_reports_planar_stability_where_it_has_numbers():
         ({"omega0_y": -1.0}, "omega0_y"),
         ({"omega0_y": math.nan}, "omega0_y"),
         ({"n_y": -0.1}, "n_y"),
-    ],  # fmt: skip
+    ],
 )
 def test_bad_carrier_is_refused_with_its_name(change, name):
     with pytest.raises(ValueError, match=name):
@@ -99,7 +99,7 @@ def test_leaving_the_model_s_domain_gives_no_numbers():
         ({"perturbation": math.nan}, "perturbation"),
         ({"direction": math.inf}, "direction"),
         ({"max_periods": 0}, "max_periods"),
-    ],  # fmt: skip
+    ],
 )
 def test_bad_arguments_of_the_steady_state_are_refused_by_name(arguments, name):
     with pytest.raises(ValueError, match=name):
@@ -168,8 +168,11 @@ def test_from_the_planar_orbit_the_ball_settles_into_the_same_whirl(whirl):
         bva_lib.steady_state_spatial(PAPER, 1.32, start=[0.0, 1.0])
 
 
-@pytest.mark.parametrize(("params", "omega"), [(PAPER, 1.32), (TOWER, 1.317), (PAPER, 1.0)],
-                         ids=["unstable", "tower", "stable"])  # fmt: skip
+@pytest.mark.parametrize(
+    ("params", "omega"),
+    [(PAPER, 1.32), (TOWER, 1.317), (PAPER, 1.0)],
+    ids=["unstable", "tower", "stable"],
+)
 def test_the_growth_in_time_and_the_monodromy_check_the_multiplier(params, omega):
     check = spatial_study.out_of_plane_growth(params, omega)
     direct = bva_lib.frequency_response(params, [omega], check_from_rest=False)

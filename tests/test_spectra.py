@@ -40,8 +40,9 @@ def _tmd_under_base_excitation(params, omega):
 def test_base_transfer_is_that_of_the_equivalent_tuned_mass_damper(params):
     omega = np.linspace(0.0, 3.0 * params.omega0, 301)
     got = loads.base_transfer(params, omega)
-    np.testing.assert_allclose(got["x"], _tmd_under_base_excitation(params, omega),
-                               rtol=1e-11, atol=1e-14)  # fmt: skip
+    np.testing.assert_allclose(
+        got["x"], _tmd_under_base_excitation(params, omega), rtol=1e-11, atol=1e-14
+    )
     np.testing.assert_allclose(got["absolute_acceleration"], 1 - omega**2 * got["x"])
 
 
@@ -132,11 +133,15 @@ def test_bad_frequencies_and_undamped_structures_are_refused():
         loads.base_transfer(PAPER, [-1.0])
     with pytest.raises(ValueError, match="s0"):
         loads.white_noise_variance(PAPER, 0.0)
-    for undamped in (dataclasses.replace(PAPER, n_x=0.0, n_eta=0.0),
-                     dataclasses.replace(PAPER, nu=0.0, n_eta=0.0),  # the ball's mode
-                     dataclasses.replace(PAPER, nu=0.0, n_x=0.0)):  # fmt: skip
-        for call in (lambda p=undamped: loads.lyapunov_variances(p, FIRM),
-                     lambda p=undamped: loads.white_noise_variance(p)):  # fmt: skip
+    for undamped in (
+        dataclasses.replace(PAPER, n_x=0.0, n_eta=0.0),
+        dataclasses.replace(PAPER, nu=0.0, n_eta=0.0),  # the ball's mode
+        dataclasses.replace(PAPER, nu=0.0, n_x=0.0),
+    ):
+        for call in (
+            lambda p=undamped: loads.lyapunov_variances(p, FIRM),
+            lambda p=undamped: loads.white_noise_variance(p),
+        ):
             with pytest.raises(ValueError, match="undamped mode"):
                 call()
 
@@ -182,8 +187,13 @@ def test_davenports_gust_spectrum_has_the_variance_6_kappa_u_squared():
     from scipy.integrate import quad
 
     for wind in (WIND, loads.DavenportWind(12.0, 10.0, 5e4, surface_drag=0.015)):
-        total = quad(lambda w, wind=wind: loads.davenport_spectrum(wind, [w])[0], 0, np.inf,
-                     limit=400, epsrel=1e-11)[0]  # fmt: skip
+        total = quad(
+            lambda w, wind=wind: loads.davenport_spectrum(wind, [w])[0],
+            0,
+            np.inf,
+            limit=400,
+            epsrel=1e-11,
+        )[0]
         assert total == pytest.approx(6 * wind.surface_drag * wind.mean_speed**2, rel=1e-8)
         assert wind.gust_variance == pytest.approx(total, rel=1e-8)
     # the mean of the quasi-steady drag rho C_D A (U + u)^2 / 2 per carrier mass
@@ -204,8 +214,9 @@ def test_wind_variances_of_a_bare_carrier_by_a_second_integration():
     assert got["x"] == pytest.approx(np.trapezoid(abs(h) ** 2 * force, w), rel=1e-5)
     acceleration = abs(w**2 * h) ** 2 * force
     tail = acceleration[-1] * w[-1] * 3 / 2  # the integral of c omega^(-5/3) beyond w[-1]
-    assert got["absolute_acceleration"] == pytest.approx(np.trapezoid(acceleration, w) + tail,
-                                                         rel=1e-4)  # fmt: skip
+    assert got["absolute_acceleration"] == pytest.approx(
+        np.trapezoid(acceleration, w) + tail, rel=1e-4
+    )
 
 
 @pytest.mark.parametrize("params", [PAPER, OTHER], ids=["paper", "other"])
@@ -224,8 +235,7 @@ def test_the_spectral_integral_of_a_white_force_is_the_lyapunov_variance(params)
     from scipy.linalg import solve_continuous_lyapunov
 
     s0 = 0.01
-    got = loads._integrated_variances(params, False, lambda w: s0, [], 1e-10,
-                                      names=("x", "eta"))  # fmt: skip
+    got = loads._integrated_variances(params, False, lambda w: s0, [], 1e-10, names=("x", "eta"))
     a, b = state_space(params)
     covariance = solve_continuous_lyapunov(a, -math.pi * s0 * (b @ b.T))
     assert got["x"] == pytest.approx(covariance[0, 0], rel=1e-8)

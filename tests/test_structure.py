@@ -35,11 +35,17 @@ KINDS = {
         {"omega0": 0.3, "nu": 0.15, "n_x": 0.015, "f0": 0.08 * 9.81},
     ),
     "in engineers' units": (
-        {"frequency_hz": 0.5, "nu": 0.08, "damping_ratio": 0.02, "force_n": 3e4,
-         "modal_mass_kg": 1e6, "g": 9.8},
+        {
+            "frequency_hz": 0.5,
+            "nu": 0.08,
+            "damping_ratio": 0.02,
+            "force_n": 3e4,
+            "modal_mass_kg": 1e6,
+            "g": 9.8,
+        },
         {"omega0": math.pi, "nu": 0.08, "n_x": 0.02 * math.pi, "f0": 0.03, "g": 9.8},
     ),
-}  # fmt: skip
+}
 
 
 def write(tmp_path, text, name="tower.yaml"):
@@ -102,8 +108,9 @@ def test_the_absorber_is_the_minimax_one_for_the_structure(kind):
     for key, value in expected.items():
         assert getattr(structure.params, key) == pytest.approx(value, rel=1e-12), key
     assert_minimax(structure.params, expected)
-    assert structure.peak == pytest.approx(peak(expected, structure.params.rbar,
-                                                structure.params.n_eta), rel=1e-6)  # fmt: skip
+    assert structure.peak == pytest.approx(
+        peak(expected, structure.params.rbar, structure.params.n_eta), rel=1e-6
+    )
     assert f"{structure.params.rbar:.4g} m" in structure.message
     assert "tuned for this structure by the minimax" in structure.message
 
@@ -214,12 +221,14 @@ def test_the_paper_s_absorber_given_with_its_structure_is_kept():
         ({"rbar": 5.0, "n_eta": 0.1}, "a structure must give omega0 or frequency_hz, nu, "),
         ({"nu": 0.1, "tuning": "h2"}, "a structure must give omega0 or frequency_hz, n_x or"),
         ({"omega0": 1.0, "nu": 0.02, "n_x": 0.01}, "a structure must give f0 or f0_g or force_n"),
-        ({"omega0": 1.0, "nu": 0.02, "f0_g": 0.01},
-         "a structure must give n_x or damping_ratio or log_decrement"),
+        (
+            {"omega0": 1.0, "nu": 0.02, "f0_g": 0.01},
+            "a structure must give n_x or damping_ratio or log_decrement",
+        ),
         ({"omega0": 1.0, "n_x": 0.01, "f0_g": 0.01}, "a structure must give nu"),
         (ONE | {"nu": 0.0}, "nu = 0.0 is out of range: need nu >= 0.001"),
     ],
-)  # fmt: skip
+)
 def test_half_a_structure_or_an_absorber_is_refused(system, message):
     with pytest.raises(ValueError, match=message):
         structure_from(system)
@@ -256,8 +265,13 @@ def test_a_structure_in_hertz_and_ratios_is_the_same_as_in_radians(tmp_path):
     frequency, zeta, force, mass = 0.2, 0.01, 4e3, 2e6
     omega0 = 2 * math.pi * frequency
     in_rad = {"omega0": omega0, "nu": 0.03, "n_x": zeta * omega0, "f0": force / mass}
-    in_hz = {"frequency_hz": frequency, "nu": 0.03, "damping_ratio": zeta, "force_n": force,
-             "modal_mass_kg": mass}  # fmt: skip
+    in_hz = {
+        "frequency_hz": frequency,
+        "nu": 0.03,
+        "damping_ratio": zeta,
+        "force_n": force,
+        "modal_mass_kg": mass,
+    }
     _, a = load_structure(write(tmp_path, yaml_text(in_rad), "rad.yaml"))
     _, b = load_structure(write(tmp_path, yaml_text(in_hz), "hz.yaml"))
     assert a.params == b.params
@@ -298,8 +312,12 @@ def test_a_force_in_g_takes_the_structure_s_g():
 def test_an_option_replaces_the_file_s_value_of_the_same_quantity_in_any_unit():
     file = {"omega0": 1.0, "nu": 0.02, "damping_ratio": 0.01, "f0_g": 0.01, "tuning": "h2"}
     assert merge(file, {"frequency_hz": 0.2}) == {
-        "nu": 0.02, "damping_ratio": 0.01, "f0_g": 0.01, "tuning": "h2", "frequency_hz": 0.2,
-    }  # fmt: skip
+        "nu": 0.02,
+        "damping_ratio": 0.01,
+        "f0_g": 0.01,
+        "tuning": "h2",
+        "frequency_hz": 0.2,
+    }
     assert merge(file, {"n_x": 0.02})["n_x"] == 0.02
     assert "damping_ratio" not in merge(file, {"n_x": 0.02})
     assert "f0_g" not in merge(file, {"force_n": 1.0, "modal_mass_kg": 10.0})
@@ -343,14 +361,17 @@ BAD_FILES = [
     (yaml_text(ONE).replace("omega0: 1.131", "omega0: -1.131"), "omega0", "out of range"),
     (yaml_text(ONE).replace("omega0: 1.131", "omega0: fast"), "omega0", "must be a real number"),
     (yaml_text(ONE).replace("omega0: 1.131", "omega0: .nan"), "omega0", "out of range"),
-    (yaml_text(ONE).replace("omega0: 1.131", "frequency_hz: -0.2"), "frequency_hz",
-     "out of range"),
+    (
+        yaml_text(ONE).replace("omega0: 1.131", "frequency_hz: -0.2"),
+        "frequency_hz",
+        "out of range",
+    ),
     (yaml_text(ONE).replace("omega0: 1.131", "omega0: 1e9"), "omega0", "out of range"),
     (yaml_text(ONE) + "tuning: best\n", "tuning", "must be one of"),
     (yaml_text(ONE) + "rbar: 5.0\n", "rbar", "give both rbar and n_eta"),
     (yaml_text(ONE) + "frequency_hz: 0.2\n", "frequency_hz", "give the frequency once"),
     (yaml_text(ONE).replace("f0_g: 0.002\n", ""), "f0_g", "must give"),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize(("text", "key", "message"), BAD_FILES, ids=lambda v: repr(v)[-40:])

@@ -81,9 +81,12 @@ def test_the_window_is_bounded_in_periods():
 
 @pytest.mark.parametrize(
     ("kwargs", "name"),
-    [({"decay_times": 0}, "decay_times"), ({"min_periods": 30, "max_periods": 20}, "max_periods"),
-     ({"significant": 0}, "significant")],
-)  # fmt: skip
+    [
+        ({"decay_times": 0}, "decay_times"),
+        ({"min_periods": 30, "max_periods": 20}, "max_periods"),
+        ({"significant": 0}, "significant"),
+    ],
+)
 def test_bad_window_bounds_are_refused(kwargs, name):
     with pytest.raises(ValueError, match=name):
         transient_window(PAPER, OMEGA2, **kwargs)
@@ -130,10 +133,12 @@ def test_a_detuned_absorber_leaves_by_the_equator():
         {"omega0": 2.0, "nu": 0.05, "n_x": 0.02, "f0_g": 0.03, "rbar": 1.0, "n_eta": 0.05}
     )
     omega = bva_lib.fixed_point_frequencies(detuned)[1]
-    threshold = domain_threshold(detuned, omega, 0.1, relative_tol=0.02, tol=1e-4,
-                                 max_periods=100)  # fmt: skip
+    threshold = domain_threshold(detuned, omega, 0.1, relative_tol=0.02, tol=1e-4, max_periods=100)
     assert threshold.status == "found" and threshold.limit == "equator"
     assert "equator" in threshold.message
-    assert bva_lib.simulate(
-        dataclasses.replace(detuned, f0=1.05 * threshold.force_g * detuned.g), omega, 300.0
-    ).status == "equator"  # fmt: skip
+    assert (
+        bva_lib.simulate(
+            dataclasses.replace(detuned, f0=1.05 * threshold.force_g * detuned.g), omega, 300.0
+        ).status
+        == "equator"
+    )

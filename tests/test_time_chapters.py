@@ -52,10 +52,11 @@ def test_the_band_sweep_bounds_its_effort():
 def test_the_budget_leaves_frequencies_out_evenly():
     band = np.linspace(1.1, 1.45, 5)
     rolling = bva_lib.frequency_response(PAPER, band)
-    sweep = sliding_band_sweep(PAPER, [0.05, 0.5], band, rolling=rolling, budget=120,
-                               min_periods=40, tol=1e-5)  # fmt: skip
+    sweep = sliding_band_sweep(
+        PAPER, [0.05, 0.5], band, rolling=rolling, budget=120, min_periods=40, tol=1e-5
+    )
     assert sweep.rolling[1].all()  # free: the ball cannot slip, kept everywhere
-    integrated = sweep.status[0] != "left_out"
+    integrated = sweep.status[0] != "budget"
     assert integrated.tolist() == [True, False, True, False, True]  # the ends and the middle
     assert np.isnan(sweep.x_amplitude[0, ~integrated]).all() and not sweep.valid[0, 1]
     assert sweep.left_out[0].tolist() == (~integrated).tolist()

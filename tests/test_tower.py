@@ -31,8 +31,10 @@ def test_the_cantilever_root_and_the_mode_meet_the_beams_conditions():
     h = 3e-3
     xi = np.linspace(0.1, 0.9, 9)
     weights = (1, -4, 6, -4, 1)
-    fourth = sum(c * tw.cantilever_mode(xi + j * h) for j, c in zip(range(-2, 3), weights,
-                 strict=True)) / h**4  # fmt: skip
+    fourth = (
+        sum(c * tw.cantilever_mode(xi + j * h) for j, c in zip(range(-2, 3), weights, strict=True))
+        / h**4
+    )
     np.testing.assert_allclose(fourth, BETA**4 * tw.cantilever_mode(xi), rtol=0, atol=1e-4)
     # a clamped base and a free top: no curvature at the top (one-sided differences)
     h = 1e-2
@@ -62,8 +64,9 @@ def test_a_uniform_cantilever_has_the_classical_modal_mass():
 @pytest.mark.parametrize("alpha", [0.0, 0.16, 0.3])
 def test_power_law_shapes_give_the_closed_forms(k, alpha):
     height, width, mass, drag = 120.0, 4.0, 9000.0, 0.6
-    mode = tw.tower_mode(uniform(height, width, mass, drag, mode_exponent=k),
-                         profile_exponent=alpha)  # fmt: skip
+    mode = tw.tower_mode(
+        uniform(height, width, mass, drag, mode_exponent=k), profile_exponent=alpha
+    )
     assert mode.modal_mass == pytest.approx(mass * height / (2 * k + 1), rel=1e-12)
     expected = drag * width * height * (height / 10) ** alpha / (alpha + k + 1)
     assert mode.drag_area == pytest.approx(expected, rel=1e-7)  # z^alpha: not a polynomial
@@ -72,16 +75,25 @@ def test_power_law_shapes_give_the_closed_forms(k, alpha):
 
 
 def test_a_tower_of_sections_against_quadrature():
-    tower = tw.Tower([40.0, 110.0, 170.0], [14.0, 10.0, 6.0], [60000.0, 36000.0, 15000.0],
-                     [0.8, 0.7, 1.2], top_mass=2e5)  # fmt: skip
+    tower = tw.Tower(
+        [40.0, 110.0, 170.0],
+        [14.0, 10.0, 6.0],
+        [60000.0, 36000.0, 15000.0],
+        [0.8, 0.7, 1.2],
+        top_mass=2e5,
+    )
     mode = tw.tower_mode(tower, profile_exponent=0.16)
     bottoms = (0.0, 40.0, 110.0)
-    mass = sum(quad(lambda z, m=m: m * tw.cantilever_mode(z / 170) ** 2, a, b)[0]
-               for a, b, m in zip(bottoms, tower.tops, tower.masses, strict=True))  # fmt: skip
-    area = sum(quad(lambda z, cb=c * w: cb * (z / 10) ** 0.16 * tw.cantilever_mode(z / 170),
-                    a, b)[0]
-               for a, b, w, c in zip(bottoms, tower.tops, tower.widths,
-                                     tower.drag_coefficients, strict=True))  # fmt: skip
+    mass = sum(
+        quad(lambda z, m=m: m * tw.cantilever_mode(z / 170) ** 2, a, b)[0]
+        for a, b, m in zip(bottoms, tower.tops, tower.masses, strict=True)
+    )
+    area = sum(
+        quad(lambda z, cb=c * w: cb * (z / 10) ** 0.16 * tw.cantilever_mode(z / 170), a, b)[0]
+        for a, b, w, c in zip(
+            bottoms, tower.tops, tower.widths, tower.drag_coefficients, strict=True
+        )
+    )
     assert mode.modal_mass == pytest.approx(mass + 2e5, rel=1e-12)
     assert mode.drag_area == pytest.approx(area, rel=1e-10)
     assert tower.height == 170.0
@@ -146,8 +158,9 @@ def test_a_uniform_influence_has_en_1991_1_4s_size_reduction(n):
     flat = uniform(height, width, mode_exponent=1e-12)  # phi = 1, and no profile below
     chi = tw.joint_acceptance(flat, profile_exponent=0.0, reduced=[n / 2, n, 2 * n])
     eta_h, eta_b = 9.2 * n * height / 2, 9.2 * n * width / 2  # eta = 4.6 h f / U
-    assert chi.values[1] == pytest.approx(en_size_reduction(eta_h) * en_size_reduction(eta_b),
-                                          rel=1e-9)  # fmt: skip
+    assert chi.values[1] == pytest.approx(
+        en_size_reduction(eta_h) * en_size_reduction(eta_b), rel=1e-9
+    )
 
 
 def test_the_joint_acceptance_of_a_cantilever_against_double_quadrature():
@@ -244,9 +257,17 @@ def test_a_tower_wind_takes_the_acceptance_at_each_frequency():
     # gusts' variance 6 kappa U_10^2 is the same at every height, U(z) grows as a power law
     sigma_sq = 6 * 0.005 * 24.0**2
     drag = quad(
-        lambda z: 0.7 * 10.0 * ((24.0 * (z / 10) ** 0.16) ** 2 + sigma_sq)
-        * tw.cantilever_mode(z / 170.0), 0.0, 170.0, epsrel=1e-12, limit=200,
-    )[0]  # fmt: skip
+        lambda z: (
+            0.7
+            * 10.0
+            * ((24.0 * (z / 10) ** 0.16) ** 2 + sigma_sq)
+            * tw.cantilever_mode(z / 170.0)
+        ),
+        0.0,
+        170.0,
+        epsrel=1e-12,
+        limit=200,
+    )[0]
     mass = quad(lambda z: 36000.0 * tw.cantilever_mode(z / 170.0) ** 2, 0.0, 170.0)[0]
     assert tall.mean_force == pytest.approx(1.25 * drag / (2 * mass), rel=1e-9)
     lumped = 1.25 * mode.mean_drag_area * (24.0**2 + sigma_sq) / (2 * mode.modal_mass)

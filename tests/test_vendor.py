@@ -51,8 +51,14 @@ class FakeNpm:
 
 
 def test_vendor_unpacks_checks_and_caches(vendor_assets, tmp_path, monkeypatch):
-    payload = _tarball({"package/dist/a.js": "A", "package/dist/a.js.map": "M",
-                        "package/LICENSE": "L", "package/dist/f.woff2": "F"})  # fmt: skip
+    payload = _tarball(
+        {
+            "package/dist/a.js": "A",
+            "package/dist/a.js.map": "M",
+            "package/LICENSE": "L",
+            "package/dist/f.woff2": "F",
+        }
+    )
     cache = tmp_path / "cache"
     cache.mkdir()
     (cache / "probe").write_bytes(payload)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..system import validation
+from ..system.outcome import BUDGET, OK, Outcome
 from .sliding import steady_state_sliding
 
 __all__ = [
@@ -24,7 +25,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class SlidingPeakSweep:
+class SlidingPeakSweep(Outcome):
     """Steady states of the sliding model over friction coefficients and frequencies.
 
     The result of :func:`sliding_peak_sweep`. Rows are static coefficients, columns
@@ -46,6 +47,9 @@ class SlidingPeakSweep:
         True where the steady state lies inside the model's domain.
     converged : ndarray of bool, shape (n_mu, n_omega)
         True where the steady state converged to its tolerance.
+    status : ndarray of str, shape (n_mu, n_omega)
+        The ``status`` of :func:`~bva_lib.sliding.sliding.steady_state_sliding` at each
+        coefficient and frequency (:mod:`bva_lib.system.outcome`).
     """
 
     mu_s: np.ndarray
@@ -55,6 +59,7 @@ class SlidingPeakSweep:
     slip_fraction: np.ndarray
     valid: np.ndarray
     converged: np.ndarray
+    status: np.ndarray
 
     @property
     def peak(self):
@@ -132,6 +137,7 @@ def sliding_peak_sweep(params, mu_s, omega, *, kinetic_ratio=0.8, progress=None,
         slip_fraction=np.where(valid, table(lambda state: state.slip_fraction), np.nan),
         valid=valid,
         converged=table(lambda state: state.converged, bool),
+        status=table(lambda state: state.status, object),
     )
 
 
@@ -150,10 +156,10 @@ class SlidingBandSweep(SlidingPeakSweep):
         the sliding model's steady state is the rolling one, and its numbers (slip
         fraction 0) were taken from it instead of integrating.
     status : ndarray of str, shape (n_mu, n_omega)
-        ``"rolling"`` where the rolling response was taken, ``"left_out"`` where the budget of
-        periods left no room for an integration (no numbers), else the ``status`` of
-        :func:`~bva_lib.sliding.sliding.steady_state_sliding` (``"ok"``, ``"not_converged"``,
-        ``"detached"``, ``"equator"`` or ``"solver_failed"``).
+        ``"ok"`` where the rolling response was taken (``rolling``), ``"budget"`` where the
+        budget of periods left no room for an integration (no numbers), else the ``status``
+        of :func:`~bva_lib.sliding.sliding.steady_state_sliding` (``"ok"``,
+        ``"not_converged"``, ``"detached"``, ``"equator"`` or ``"solver_failed"``).
     periods : ndarray of int, shape (n_mu, n_omega)
         Forcing periods integrated (0 where the rolling response was taken or left out).
     max_periods : int
@@ -161,14 +167,13 @@ class SlidingBandSweep(SlidingPeakSweep):
     """
 
     rolling: np.ndarray
-    status: np.ndarray
     periods: np.ndarray
     max_periods: int
 
     @property
     def left_out(self):
         """Where the budget left no room for an integration, (n_mu, n_omega) bool."""
-        return self.status == "left_out"
+        return self.status == BUDGET
 
     @property
     def integrated(self):
@@ -282,10 +287,10 @@ def sliding_band_sweep(
             if use_rolling[i, j]:
                 x[i, j], slip[i, j] = rolling.x_amplitude[j], 0.0
                 valid[i, j] = converged[i, j] = used[i, j] = True
-                status[i, j] = "rolling"
+                status[i, j] = OK
                 continue
             if not integrate_here[j]:
-                status[i, j] = "left_out"
+                status[i, j] = BUDGET
                 continue
             allowed = max_periods
             if budget is not None:

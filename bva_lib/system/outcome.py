@@ -47,7 +47,8 @@ NOT_CONVERGED = "not_converged"
 """An iteration stopped before its tolerance was met."""
 
 BUDGET = "budget"
-"""A search stopped at its budget of evaluations or seconds, with its best result."""
+"""Stopped at its budget of evaluations, seconds or periods (a search keeps its best result
+so far; a cell of a sweep that the budget left out has no numbers)."""
 
 STATUSES = {
     OK: "finished inside the model's domain",
@@ -57,7 +58,7 @@ STATUSES = {
     NOT_PLANAR: "the planar orbit is unstable out of its plane",
     SOLVER_FAILED: "a numerical method failed",
     NOT_CONVERGED: "the iteration did not converge",
-    BUDGET: "the search stopped at its budget",
+    BUDGET: "stopped at its budget",
 }
 """What each status means, in a few words (a result's ``message`` says more)."""
 
