@@ -25,7 +25,7 @@ def test_a_lining_above_the_need_is_the_rolling_response(band_sweep):
     assert np.all(rolling.mu_max < 0.5) and sweep.rolling[1].all()
     np.testing.assert_array_equal(sweep.x_amplitude[1], rolling.x_amplitude)
     assert np.all(sweep.slip_fraction[1] == 0) and np.all(sweep.periods[1] == 0)
-    assert list(sweep.status[1]) == ["rolling"] * 3
+    assert list(sweep.status[1]) == ["ok"] * 3  # the rolling response: sweep.rolling
     direct = steady_state_sliding(PAPER, 1.33, 0.5, 0.4)  # the ball indeed never slips
     assert direct.converged and direct.slip_fraction == 0
     assert direct.x_amplitude == pytest.approx(sweep.x_amplitude[1, 1], rel=1e-6)
