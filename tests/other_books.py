@@ -107,8 +107,18 @@ def execute_chapter(notebook, system=None, parameters=None, prefix="bva-"):
 
 
 def family_chapters():
-    """The chapters of a family book: 02 on (chapter 01 derives the equations, no system)."""
-    return load_script("build_book").source_notebooks()[1:]
+    """The chapters of a family book: those with a ``system`` parameter, 02 to 13.
+
+    Chapter 01 derives the equations and chapter 14 designs for a tower file; neither takes a
+    system, so a family book would run each of them exactly as the paper's book and the
+    site do, and prove nothing more.
+    """
+    build_book = load_script("build_book")
+    return [
+        notebook
+        for notebook in build_book.source_notebooks()
+        if build_book.notebook_parameters(notebook, {"nu": 0.05})
+    ]
 
 
 SECONDS = {

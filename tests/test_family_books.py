@@ -1,14 +1,13 @@
 """The whole book executed for structures across the family, its numbers checked by other routes.
 
-Every chapter that depends on the system (02 to 11; chapter 01 derives the equations and
-takes no system) is executed by papermill, as ``make book PARAMS=...`` does, for structure
-files of ``examples/family/`` chosen to reach the family's corners: a slow tower with a
-heavy ball, a well damped carrier and a strong force; a stiff mast with a very light ball,
-a lightly damped carrier and a weak force; a badly detuned given absorber; and the tall
-tower with the ball radius a user first thinks of, at which chapter 03 once stopped. A
-ball damped so much that the paper's first tuning step has no solution runs chapters 02
-and 03 only. The tower's complete site is built, and checked as a site, in
-``test_params_build.py``.
+Every chapter that depends on the system (02 to 13; chapter 01 derives the equations and chapter 14
+designs for a tower file, so neither takes a system) is executed by papermill, as ``make book
+PARAMS=...`` does, for structure files of ``examples/family/`` chosen to reach the family's
+corners: a slow tower with a heavy ball, a well damped carrier and a strong force; a stiff mast
+with a very light ball, a lightly damped carrier and a weak force; a badly detuned given absorber;
+and the tall tower with the ball radius a user first thinks of, at which chapter 03 once stopped. A
+ball damped so much that the paper's first tuning step has no solution runs chapters 02 and 03
+only. The tower's complete site is built, and checked as a site, in ``test_params_build.py``.
 
 The chapters run in the background, two books at a time, while the paper's book is
 executed (``other_books``). The costliest searches (chapters 08, 09 and 11) are given
@@ -45,7 +44,7 @@ def books():
     """
     books = {name: other_books.result(name) for name in other_books.FAMILY_SYSTEMS}
     executed = other_books.result("site").parent / "executed"
-    stems = [notebook.stem for notebook in load_script("build_book").source_notebooks()[1:]]
+    stems = [notebook.stem for notebook in other_books.family_chapters()]
     books["tall_tower_given"] = ({stem: executed / f"{stem}.ipynb" for stem in stems}, {})
     return books
 
