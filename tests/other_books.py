@@ -11,6 +11,7 @@ meantime and the tests that read a book last. A test waits for its book with
 :func:`result`.
 """
 
+import functools
 import multiprocessing
 import os
 import tempfile
@@ -106,6 +107,7 @@ def execute_chapter(notebook, system=None, parameters=None, prefix="bva-"):
     return path, None
 
 
+@functools.cache
 def family_chapters():
     """The chapters of a family book: those with a ``system`` parameter, 02 to 13.
 
@@ -114,11 +116,11 @@ def family_chapters():
     site do, and prove nothing more.
     """
     build_book = load_script("build_book")
-    return [
+    return tuple(
         notebook
         for notebook in build_book.source_notebooks()
         if build_book.notebook_parameters(notebook, {"nu": 0.05})
-    ]
+    )
 
 
 SECONDS = {

@@ -17,8 +17,7 @@ def test_every_status_is_described_once():
     assert set(outcome.STATUSES) == set(words)
     assert all(outcome.STATUSES[word] for word in words)
     assert (
-        set(outcome.LEAVES_DOMAIN) <= set(words)
-        and outcome.LEFT_DOMAIN not in outcome.LEAVES_DOMAIN
+        set(outcome.DOMAIN_EXITS) <= set(words) and outcome.LEFT_DOMAIN not in outcome.DOMAIN_EXITS
     )
 
 

@@ -26,8 +26,9 @@ from ..linear.optimal import equivalent_tmd, from_tmd, tune
 from ..rolling.response import frequency_response
 from ..rolling.steady import steady_state
 from ..system import validation
-from ..system.constants import EQUATOR_ANGLE, ROLLING_INERTIA, G
-from ..system.equivalent import effective_mass_ratio
+from ..system.constants import EQUATOR_ANGLE, G
+from ..system.equivalent import ball_setting, effective_mass_ratio
+from ..system.outcome import OK
 from ..system.params import Params, check_ranges, quantity
 
 __all__ = [
@@ -158,7 +159,7 @@ def size_absorber(
     validation.absorber("size_absorber", params)
     check_ranges(params)  # hardware is sized for a real structure only
     if band is None:
-        low, high = 0.7 * params.omega0, ROLLING_INERTIA * params.omega0
+        low, high = 0.7 * params.omega0, 1.4 * params.omega0
     else:
         low, high = validation.band("band", band)
     n_omega = validation.count("n_omega", n_omega, minimum=1)
@@ -171,7 +172,7 @@ def size_absorber(
     normal_max = pressure = contact_radius = math.nan
     if in_contact:  # the time-domain period of the largest swing
         swing = steady_state(params, float(omega[int(np.nanargmax(response.eta_amplitude))]))
-        if swing.status == "ok":
+        if swing.status == OK:
             normal_max = float(np.max(swing.normal))
             contact = hertz_contact(
                 normal_max * ball_mass * params.g, radius, params.rbar + radius, ball, cavity
@@ -324,7 +325,7 @@ class DesignChart:
 def _chart_system(nu, zeta, g):
     """A system of unit frequency and unit static deflection with the structure's damping
     ratio ``zeta`` = n_x / omega0."""
-    rbar = g / (ROLLING_INERTIA * 1.0)  # any setting: the tuning replaces it
+    rbar, _ = ball_setting(1.0, 0.0, g)  # any setting: the tuning replaces it
     return Params(omega0=1.0, nu=nu, n_x=zeta, f0=1.0, rbar=rbar, n_eta=0.1, g=g)
 
 

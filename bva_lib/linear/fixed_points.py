@@ -15,6 +15,7 @@ from scipy.optimize import brentq
 
 from ..system import validation
 from ..system.constants import ROLLING_INERTIA, SPIN_INERTIA
+from ..system.equivalent import ball_setting
 from ..system.params import field_info
 from .afc import linear_amplitude
 
@@ -184,7 +185,7 @@ def equal_height_rbar(params, n_eta=None):
     validation.absorber("tuning", params)
     n_eta = params.n_eta if n_eta is None else n_eta
     base = dataclasses.replace(params, n_eta=n_eta)
-    scale = base.g / (ROLLING_INERTIA * base.omega0**2)
+    scale, _ = ball_setting(base.omega0, 0.0, base.g)
     grid = scale * np.geomspace(1e-3, 1e3, 601)
     roots = _roots_on_grid(_height_difference(base, "rbar"), grid)
     if not roots:
@@ -285,7 +286,8 @@ def invariant_frequencies(params, rbar=None):
     given = params.rbar if rbar is None else rbar
     r = validation.reals("rbar", np.atleast_1d(given), low=0.0, low_open=True)
     w0, nu, g = params.omega0, params.nu, params.g
-    a = r * (2 * ROLLING_INERTIA + (ROLLING_INERTIA + SPIN_INERTIA) * nu)
+    # the locked ball's (1 + nu) 1.4 plus the free ball's 1.4 + 0.4 nu
+    a = r * (ROLLING_INERTIA * (1 + nu) + ROLLING_INERTIA + SPIN_INERTIA * nu)
     b = ROLLING_INERTIA * r * w0**2 + (1 + nu) * g  # minus half the linear coefficient
     root = np.sqrt((ROLLING_INERTIA * r * w0**2 - (1 + nu) * g) ** 2 + 2 * nu * g * r * w0**2)
     low, high = np.sqrt((b - root) / a), np.sqrt((b + root) / a)

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 from ..system import validation
+from ..system.outcome import OK
 from .earthquake import intensity_ladder, recorded_motion
 from .monte_carlo import monte_carlo, warm_up_time
 from .spectra import DavenportWind, wind_variances
@@ -99,7 +100,7 @@ def wind_case(params, wind, *, realisations=8, duration=600.0, seed=1):
         message = f"{run.realisations} realisations of {duration:g} s inside the model's domain"
     else:
         message = "a realisation left the model's domain: " + ", ".join(
-            sorted(set(run.statuses) - {"ok"})
+            sorted(set(run.statuses) - {OK})
         )
     return LoadCase(
         load=f"Davenport wind at {wind.mean_speed:g} m/s, C_D A = {wind.drag_area:g} m^2, "

@@ -35,6 +35,7 @@ from ..rolling.records import (
     spectral_sample,
 )
 from ..system import validation
+from ..system.outcome import OK
 from .spectra import (
     DavenportWind,
     KanaiTajimi,
@@ -154,7 +155,7 @@ class MonteCarlo:
     @property
     def valid(self):
         """True when every realisation stayed inside the model's domain."""
-        return all(status == "ok" for status in self.statuses)
+        return all(status == OK for status in self.statuses)
 
     def mean(self, figure):
         """The mean of ``figure`` over the realisations (NaN if one left the model's

@@ -25,8 +25,8 @@ from ..numerics.settle import settle
 from ..system import validation
 from ..system.outcome import (
     DETACHED,
+    DOMAIN_EXITS,
     EQUATOR,
-    LEAVES_DOMAIN,
     NOT_CONVERGED,
     OK,
     SOLVER_FAILED,
@@ -123,7 +123,7 @@ class Simulation(Outcome):
     @property
     def left_domain(self):
         """True when the ball left the model's domain (equator or detachment)."""
-        return self.status in LEAVES_DOMAIN
+        return self.status in DOMAIN_EXITS
 
 
 def _integrate(params, omega, t_span, y0, rtol, atol, method, t_eval=None, compiled=True):
@@ -300,7 +300,7 @@ class SteadyState(Outcome):
     @property
     def left_domain(self):
         """The ball left the model's domain (equator or detachment)."""
-        return self.status in LEAVES_DOMAIN
+        return self.status in DOMAIN_EXITS
 
     @property
     def solver_failed(self):

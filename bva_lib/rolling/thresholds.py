@@ -15,8 +15,8 @@ import numpy as np
 from ..system import validation
 from ..system.outcome import (
     DETACHED,
+    DOMAIN_EXITS,
     EQUATOR,
-    LEAVES_DOMAIN,
     NOT_CONVERGED,
     SOLVER_FAILED,
     Outcome,
@@ -386,7 +386,7 @@ def domain_threshold(params, omega, high_g, *, relative_tol=1e-3, **options):
             f"{where} the integration failed at the "
             f"system's force {low:.3g} g: no threshold can be given",
         )
-    if first in LEAVES_DOMAIN:
+    if first in DOMAIN_EXITS:
         return result(
             math.nan,
             "at_low",
@@ -403,7 +403,7 @@ def domain_threshold(params, omega, high_g, *, relative_tol=1e-3, **options):
             None,
             f"{where} the integration failed at {high_g:.3g} g: no threshold can be given",
         )
-    if last not in LEAVES_DOMAIN:
+    if last not in DOMAIN_EXITS:
         return result(
             math.nan,
             "not_reached",
@@ -423,7 +423,7 @@ def domain_threshold(params, omega, high_g, *, relative_tol=1e-3, **options):
                 None,
                 f"{where} the integration failed at {mid:.4g} g: no threshold can be given",
             )
-        if status in LEAVES_DOMAIN:
+        if status in DOMAIN_EXITS:
             hi, limit = mid, status
         else:
             lo = mid

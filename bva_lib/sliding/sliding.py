@@ -43,8 +43,8 @@ from ..system import validation
 from ..system.constants import SPIN_INERTIA
 from ..system.outcome import (
     DETACHED,
+    DOMAIN_EXITS,
     EQUATOR,
-    LEAVES_DOMAIN,
     NOT_CONVERGED,
     OK,
     SOLVER_FAILED,
@@ -187,7 +187,7 @@ class SlidingSimulation(Outcome):
     @property
     def left_domain(self):
         """True when the ball left the model's domain (equator or detachment)."""
-        return self.status in LEAVES_DOMAIN
+        return self.status in DOMAIN_EXITS
 
     def resample(self, t):
         """The same trajectory sampled at times ``t`` (s) from the dense output."""

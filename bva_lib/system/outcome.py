@@ -12,7 +12,7 @@ __all__ = [
     "EQUATOR",
     "DETACHED",
     "LEFT_DOMAIN",
-    "LEAVES_DOMAIN",
+    "DOMAIN_EXITS",
     "NOT_PLANAR",
     "SOLVER_FAILED",
     "NOT_CONVERGED",
@@ -34,7 +34,7 @@ DETACHED = "detached"
 LEFT_DOMAIN = "left_domain"
 """The ball left the model's domain (the equator or detachment) somewhere in a search."""
 
-LEAVES_DOMAIN = (EQUATOR, DETACHED)
+DOMAIN_EXITS = (EQUATOR, DETACHED)
 """The statuses of a motion that leaves the model's domain."""
 
 NOT_PLANAR = "not_planar"

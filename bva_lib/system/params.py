@@ -24,8 +24,8 @@ import math
 from typing import NamedTuple
 
 from . import validation
-from .constants import ROLLING_INERTIA, G
-from .equivalent import ball_damping_ratio, ball_frequency
+from .constants import G
+from .equivalent import ball_damping_ratio, ball_frequency, ball_setting
 
 __all__ = [
     "Params",
@@ -211,14 +211,12 @@ def _in_own_units(key, p, low, high):
     if key == "force_g":
         return f", that is f0 <= {high * p.g:.4g} m/s^2"
     if key == "tuning_ratio":
-        r_high = p.g / (ROLLING_INERTIA * (low * p.omega0) ** 2)
-        r_low = p.g / (ROLLING_INERTIA * (high * p.omega0) ** 2)
+        r_high, _ = ball_setting(low * p.omega0, 0.0, p.g)
+        r_low, _ = ball_setting(high * p.omega0, 0.0, p.g)
         return f", that is {r_low:.3g} m <= rbar <= {r_high:.3g} m for this omega0"
     if key == "absorber_damping":
-        return (
-            f", that is {low * 1.4 * omega_abs:.3g} <= n_eta <= {high * 1.4 * omega_abs:.3g}"
-            " 1/s for this rbar"
-        )
+        n_low, n_high = (ball_setting(omega_abs, ratio, p.g)[1] for ratio in (low, high))
+        return f", that is {n_low:.3g} <= n_eta <= {n_high:.3g} 1/s for this rbar"
     if key == "damping_ratio_y":
         return f", that is n_y <= {high * p.omega0_y:.3g} 1/s"
     return ""
