@@ -56,10 +56,12 @@ pdf: $(PKG_STAMP) browser
 browser:
 	@bash scripts/install_chromium.sh
 
+# On both cores: the tests that read a book are one xdist group on one worker, the library
+# tests on the other, while two background processes execute the books (tests/conftest.py).
 test: $(PKG_STAMP) browser
 	$(BIN)/ruff check $(LINTED)
 	$(BIN)/ruff format --check $(LINTED)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --dist loadgroup
 
 # The developer loop: the library tests without those marked slow (pyproject.toml) and
 # without the notebook, book, browser and Voila tests. `make test` is still the suite.

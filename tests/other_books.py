@@ -5,16 +5,27 @@ on a two-core machine, ``conftest.pytest_collection_finish`` submits every noteb
 collected tests need to two worker processes as soon as the tests are collected: the
 paper's own book (``conftest.executed_notebooks``), one complete site by ``make book
 PARAMS=...``'s route (``test_params_build.py``) and the chapters for more of the family
-(``test_family_books.py``). Each notebook is a task of its own, the longest first
-(:data:`SECONDS`), so the two cores stay busy; ``conftest`` runs the library tests in the
-meantime and the tests that read a book last. A test waits for its book with
-:func:`result`.
+(``test_family_books.py``). Each notebook is a task of its own; the paper's chapters go
+first, so that the tests of the paper's site can start while the other books execute,
+and within each book the longest first (by ``make bench``'s times), so the two cores stay busy. A
+test waits for its book with :func:`result`.
+
+One process of the test run owns the workers: pytest itself, or under pytest-xdist
+(``make test`` runs ``pytest -n 2``) its first worker, ``gw0``. Each finished task
+publishes its result as a file in the run's folder (:func:`run_folder`, named after the
+run, so every xdist worker finds it), and :func:`result` reads it there: a test on any
+worker gets the book the owner's workers executed. The executed notebooks are written
+in that folder too, and it is removed at the end of the run.
 """
 
 import functools
+import json
 import multiprocessing
 import os
+import pickle
+import shutil
 import tempfile
+import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -59,7 +70,6 @@ LIGHTER = {
         "decay_amplitudes": [0.01, 1.0],
         "decay_cycles": 10,
     },
-    "14_designing_an_absorber": {"realisations": 2},
 }
 """Smaller budgets of the costliest searches and fewer force levels and mass ratios, given
 to those chapters (their own parameters, as a reader may set them) in the site and the
@@ -67,36 +77,75 @@ family's books: the words a chapter prints when a budget stops a search are then
 too. The paper's book runs them at their full budgets."""
 
 _pool = None
-_futures = {}
+_folder = None
+WAIT = 3600.0
+"""Seconds a test waits for a book from the owner's workers before it says so and fails."""
 
 
-def build_site():
-    """The complete site for :data:`SITE` by ``make book PARAMS=...``'s route.
+def run_folder():
+    """The folder of this run's books, the same for every process of the run.
 
-    With the smaller budgets of :data:`LIGHTER` for the costliest searches.
+    Set by :func:`open_run` (from ``conftest.pytest_configure``); a folder of its own when a
+    module is used outside a test run.
     """
-    target = Path(tempfile.mkdtemp(prefix="bva-site-"))
+    global _folder
+    if _folder is None:
+        _folder = Path(tempfile.mkdtemp(prefix="bva-books-"))
+    return _folder
+
+
+def open_run(name):
+    """Use the folder of the run called ``name`` (xdist's ``testrunuid``, or a fresh one)."""
+    global _folder
+    _folder = Path(tempfile.gettempdir()) / f"bva-books-{name}"
+    _folder.mkdir(exist_ok=True)
+
+
+def close_run():
+    """Remove the run's folder: its executed notebooks and results (the tests copy what
+    they keep into their own temporary folders)."""
+    if _folder is not None:
+        shutil.rmtree(_folder, ignore_errors=True)
+
+
+def build_site(folder):
+    """The complete site for :data:`SITE` by ``make book PARAMS=...``'s route, in ``folder``.
+
+    With the smaller budgets of :data:`LIGHTER` for the costliest searches. The chapters
+    that take no system (01 and 14) are reused from this run's paper's book when it
+    executes them, as ``make book PARAMS=...`` reuses the default book's: the site's own
+    build then shows that they are current.
+    """
     build_book = load_script("build_book")
+    reuse = Path(tempfile.mkdtemp(prefix="site-reuse-", dir=folder))
+    for notebook in build_book.source_notebooks():
+        if notebook in family_chapters():
+            continue
+        published = _awaited(folder, ("paper", notebook.stem))
+        if published is not None and published[1] is None and published[0][1] is None:
+            shutil.copy(published[0][0], reuse / notebook.name)
+    target = Path(tempfile.mkdtemp(prefix="site-", dir=folder))
     index = build_book.build_for_parameters(
-        SITE, target=target, chapter_parameters=LIGHTER, jobs=1
+        SITE, target=target, chapter_parameters=LIGHTER, jobs=1, reuse=reuse
     )
     return index.parent
 
 
-def execute_chapter(notebook, system=None, parameters=None, prefix="bva-"):
+def execute_chapter(folder, notebook, system=None, parameters=None, prefix=""):
     """Execute one notebook (papermill, as the book's build does) into a folder of its own.
 
-    ``system`` is a structure's system (``load_structure``), or None for the paper's.
-    Returns ``(path, None)``, or ``(None, message)`` when it failed (the message names the
-    cell; an exception of the build script would not survive the trip from a worker).
+    The folder is made in ``folder``. ``system`` is a structure's system
+    (``load_structure``), or None for the paper's. Returns ``(path, None)``, or ``(None,
+    message)`` when it failed (the message names the cell; an exception of the build
+    script would not survive the trip from a worker).
     """
     build_book = load_script("build_book")
     notebook = Path(notebook)
     given = {} if system is None else build_book.notebook_parameters(notebook, system)
-    folder = Path(tempfile.mkdtemp(prefix=f"{prefix}{notebook.stem}-"))
+    out = Path(tempfile.mkdtemp(prefix=f"{prefix}{notebook.stem}-", dir=folder))
     try:
         (path,) = build_book.execute_notebooks(
-            folder / "executed",
+            out / "executed",
             notebooks=[notebook],
             parameters=given | (parameters or {}),
             quiet=True,
@@ -123,19 +172,11 @@ def family_chapters():
     )
 
 
-SECONDS = {
-    "08": 120,
-    "12": 80,
-    "07": 45,
-    "09": 25,
-    "11": 20,
-    "13": 14,
-    "14": 12,
-    "01": 13,
-    "06": 6,
-}
-"""Seconds a chapter of the paper's book takes on the two-core machine (measured; the
-others take about 4 s), to start the longest first."""
+@functools.cache
+def _seconds():
+    """Each notebook's wall time in the last ``make bench``, s, by stem: the order of the
+    tasks, the longest first (the file the book's build reads for its own order)."""
+    return json.loads(load_script("build_book").NOTEBOOK_SECONDS.read_text())
 
 
 LOG = Path(tempfile.gettempdir()) / "bva-other-books.log"
@@ -149,62 +190,124 @@ def _quiet_worker():
     os.dup2(log, 2)
 
 
-def start(paper=False, site=False, family=False):
-    """Submit the notebooks the collected tests need: the longest first."""
-    global _pool
+def _name(key):
+    """The file name of a task's result: ``paper-08_nonlinear_tuning``, ``site``, ..."""
+    return key if isinstance(key, str) else "-".join(key)
+
+
+def _publish(folder, key, function, *arguments):
+    """Run a task and write ``(value, None)`` to ``folder`` (renamed into place when complete).
+
+    Whatever it raises is published as ``(None, message)``, so that no test waits for ever.
+    """
+    try:
+        outcome = (function(folder, *arguments), None)
+    except Exception as error:  # noqa: BLE001 - reported to the test that reads the book
+        outcome = (None, f"{type(error).__name__}: {error}")
+    partial = folder / f"{_name(key)}.partial"
+    partial.write_bytes(pickle.dumps(outcome))
+    partial.rename(folder / f"{_name(key)}.result")
+
+
+def _tasks(paper, site, family):
+    """``(order, key, function, arguments)`` of every book the collected tests read."""
     build_book = load_script("build_book")
-    tasks = []  # (seconds, key, function, arguments)
-    if paper:
+    tasks = []
+    if paper:  # first: the tests of the paper's site can then run while the rest executes
         for notebook in build_book.source_notebooks():
-            seconds = SECONDS.get(notebook.stem[:2], 4)
-            tasks.append((seconds, ("paper", notebook.stem), execute_chapter, (notebook,)))
+            seconds = _seconds().get(notebook.stem, 0.0)
+            tasks.append(((0, -seconds), ("paper", notebook.stem), execute_chapter, (notebook,)))
     if site:
-        tasks.append((200, "site", build_site, ()))
+        tasks.append(((1, 0), "site", build_site, ()))
     if family:
         from bva_lib.design.structure import load_structure
 
         for name in FAMILY_SYSTEMS:
             system, _ = load_structure(FAMILY / f"{name}.yaml")
             for notebook in family_chapters():
-                arguments = (notebook, system, LIGHTER.get(notebook.stem), f"bva-{name}-")
-                seconds = SECONDS.get(notebook.stem[:2], 4) / 3  # smaller budgets
-                tasks.append((seconds, (name, notebook.stem), execute_chapter, arguments))
-    if not tasks:
-        return
-    context = multiprocessing.get_context("spawn")
-    _pool = ProcessPoolExecutor(max_workers=2, mp_context=context, initializer=_quiet_worker)
-    for _, key, function, arguments in sorted(tasks, key=lambda task: -task[0]):
-        _futures[key] = _pool.submit(function, *arguments)
+                arguments = (notebook, system, LIGHTER.get(notebook.stem), f"{name}-")
+                seconds = _seconds().get(notebook.stem, 0.0)
+                tasks.append(((2, -seconds), (name, notebook.stem), execute_chapter, arguments))
+    return sorted(tasks, key=lambda task: task[0])
+
+
+def start(paper=False, site=False, family=False):
+    """Submit the notebooks the collected tests need to two workers, and list them.
+
+    Called by the run's owner only. The list (``started``) tells the other processes of
+    the run which books are coming; a book not in it is computed where it is needed.
+    """
+    global _pool
+    folder = run_folder()
+    tasks = _tasks(paper, site, family)
+    started = [_name(key) for _, key, _, _ in tasks]
+    (folder / "started.partial").write_text("\n".join(started))
+    (folder / "started.partial").rename(folder / "started")
+    if tasks:
+        context = multiprocessing.get_context("spawn")
+        _pool = ProcessPoolExecutor(max_workers=2, mp_context=context, initializer=_quiet_worker)
+        for _, key, function, arguments in tasks:
+            _pool.submit(_publish, folder, key, function, *arguments)
+
+
+def _wait_for(path, seconds):
+    """Wait until ``path`` exists; False when ``seconds`` passed first."""
+    deadline = time.monotonic() + seconds
+    while not path.exists():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.2)
+    return True
+
+
+def _awaited(folder, key):
+    """The published ``(value, failure)`` of a task the owner started, waited for (at most
+    :data:`WAIT` seconds); None when it did not start it."""
+    path = folder / f"{_name(key)}.result"
+    if not path.exists():
+        listed = folder / "started"
+        if not (_wait_for(listed, 120.0) and _name(key) in listed.read_text().split()):
+            return None
+        if not _wait_for(path, WAIT):
+            raise TimeoutError(f"the book {_name(key)} did not arrive in {WAIT:.0f} s ({LOG})")
+    return pickle.loads(path.read_bytes())
+
+
+def _task_result(key, function, *arguments):
+    """A task's ``(value, None)``, or ``(None, message)`` when it raised.
+
+    Read from the run's folder: published by the owner's workers when they run it, else
+    computed here once (the test was run alone).
+    """
+    folder = run_folder()
+    published = _awaited(folder, key)
+    if published is None:
+        _publish(folder, key, function, *arguments)
+        published = pickle.loads((folder / f"{_name(key)}.result").read_bytes())
+    return published
+
+
+def _system(name):
+    from bva_lib.design.structure import load_structure
+
+    return load_structure(FAMILY / f"{name}.yaml")[0]
 
 
 def _chapters(name, notebooks):
     """``(executed, errors)`` of the book ``name``: paths and failure messages by stem."""
     executed, errors = {}, {}
     for notebook in notebooks:
-        key = (name, notebook.stem)
-        if key not in _futures:  # not started (the test was run alone): run it here
-            system = None
-            if name != "paper":
-                from bva_lib.design.structure import load_structure
-
-                system, _ = load_structure(FAMILY / f"{name}.yaml")
-            arguments = (notebook, system, LIGHTER.get(notebook.stem) if system else None)
-            _futures[key] = _done(execute_chapter, *arguments)
-        path, error = _futures[key].result()
+        if name == "paper":
+            arguments = (notebook,)
+        else:
+            arguments = (notebook, _system(name), LIGHTER.get(notebook.stem), f"{name}-")
+        value, failure = _task_result((name, notebook.stem), execute_chapter, *arguments)
+        path, error = value if failure is None else (None, failure)
         if error is None:
             executed[notebook.stem] = path
         else:
             errors[notebook.stem] = error
     return executed, errors
-
-
-def _done(function, *arguments):
-    """A finished future of ``function(*arguments)`` computed here."""
-    from concurrent.futures import Future
-
-    future = Future()
-    future.set_result(function(*arguments))
-    return future
 
 
 def result(key):
@@ -216,13 +319,15 @@ def result(key):
     if key == "paper":
         return _chapters("paper", load_script("build_book").source_notebooks())
     if key == "site":
-        if key not in _futures:
-            _futures[key] = _done(build_site)
-        return _futures[key].result()
+        folder, error = _task_result("site", build_site)
+        if error is not None:
+            raise RuntimeError(error)
+        return folder
     return _chapters(key, family_chapters())
 
 
-def stop():
-    """Cancel what has not started and wait for the rest (at the session's end)."""
+def stop(cancel=True):
+    """Wait for the workers at the owner's end of the run; ``cancel``: first cancel the
+    tasks that have not started (no other process of the run waits for them)."""
     if _pool is not None:
-        _pool.shutdown(wait=True, cancel_futures=True)
+        _pool.shutdown(wait=True, cancel_futures=cancel)

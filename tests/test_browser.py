@@ -33,17 +33,22 @@ def _toc_pages():
     return pages
 
 
-def test_every_page_renders_offline(built_site, browser):
+@pytest.fixture(scope="module")
+def inspected(built_site, browser):
+    """Every page of the site, each loaded once: ``{name: (problems, state)}``.
+
+    ``state`` is what :func:`browser.inspect_page` read in the page (None when the page did
+    not load). A page with a problem is saved as a screenshot.
+    """
     pages = sorted(p.relative_to(built_site).as_posix() for p in built_site.glob("**/*.html"))
     pages = [p for p in pages if not p.startswith("_")]  # _static, _sources
-    for doc in _toc_pages():
-        assert f"{doc}.html" in pages, f"{doc} is in the table of contents but was not built"
-    problems = {}
+    results = {}
     with serve(built_site) as base:
         for name in pages:
             if name == "index.html":  # a redirect to intro.html
                 continue
             page, log = open_page(browser, base)
+            state = None
             try:
                 found, state = inspect_page(page, log, base + name)
                 if name.startswith("executed/") and not state["math"]:
@@ -56,8 +61,14 @@ def test_every_page_renders_offline(built_site, browser):
                 found = [f"page did not load: {error}"]
             finally:
                 page.context.close()
-            if found:
-                problems[name] = found
+            results[name] = (found, state)
+    return results
+
+
+def test_every_page_renders_offline(inspected):
+    for doc in _toc_pages():
+        assert f"{doc}.html" in inspected, f"{doc} is in the table of contents but was not built"
+    problems = {name: found for name, (found, _) in inspected.items() if found}
     assert not problems, "\n".join(f"{n}: {p}" for n, ps in problems.items() for p in ps)
 
 
@@ -229,21 +240,17 @@ def _hidden_inputs(notebook_path):
     return sum("hide-input" in c.get("metadata", {}).get("tags", []) for c in cells)
 
 
-def test_code_inputs_are_collapsed_where_intended(built_site, browser):
+def test_code_inputs_are_collapsed_where_intended(built_site, inspected):
     """Every cell tagged hide-input shows its code only on a click, and no other does."""
     pages = sorted((built_site / "executed").glob("*.html"))
     assert pages
     wrong = {}
-    with serve(built_site) as base:
-        for html in pages:
-            intended = _hidden_inputs(built_site / "_sources" / "executed" / f"{html.stem}.ipynb")
-            page, log = open_page(browser, base)
-            try:
-                _, state = inspect_page(page, log, base + f"executed/{html.name}")
-            finally:
-                page.context.close()
-            if state["collapsedInputs"] != intended:
-                wrong[html.stem] = (state["collapsedInputs"], intended)
+    for html in pages:
+        intended = _hidden_inputs(built_site / "_sources" / "executed" / f"{html.stem}.ipynb")
+        _, state = inspected[f"executed/{html.name}"]
+        shown = None if state is None else state["collapsedInputs"]
+        if shown != intended:
+            wrong[html.stem] = (shown, intended)
     assert not wrong, f"collapsed inputs shown against intended: {wrong}"
 
 

@@ -90,6 +90,14 @@ def test_a_second_complete_site_with_its_own_numbers(site, built_site):
     assert "0.78" in article(site) and article(site) == article(built_site)
 
 
+def test_the_chapters_without_a_system_are_reused_not_run_again(site, executed_notebooks):
+    """As ``make book PARAMS=...`` reuses the default book's chapters 01 and 14 (they take
+    no system), the site reuses the paper's book of this run: the very files."""
+    for stem in ("01_model", "14_designing_an_absorber"):
+        mine = site.parent / "executed" / f"{stem}.ipynb"
+        assert mine.read_bytes() == executed_notebooks[stem].read_bytes(), stem
+
+
 def test_the_default_book_is_untouched_by_a_parameter_build(site):
     assert (site / "index.html").is_file()
     assert default_book_state() == BEFORE
@@ -101,14 +109,8 @@ def test_every_system_notebook_receives_the_file_s_system(site):
     for path in sorted((site.parent / "executed").glob("*.ipynb")):
         cells = json.loads(path.read_text())["cells"]
         injected = [c for c in cells if "injected-parameters" in c["metadata"].get("tags", [])]
-        if path.stem == "01_model":  # no system parameter: run as it is
-            assert not injected
-            continue
-        if path.stem == "14_designing_an_absorber":  # a tower file's chapter: its budget only
-            (cell,) = injected
-            tree = ast.parse("".join(cell["source"]))
-            names = [target.id for node in tree.body for target in node.targets]
-            assert names == list(other_books.LIGHTER[path.stem]), names
+        if path.stem in ("01_model", "14_designing_an_absorber"):  # no system parameter
+            assert not injected  # run as it is: the paper's book's own, reused
             continue
         (cell,) = injected
         tree = ast.parse("".join(cell["source"]))

@@ -33,7 +33,8 @@ LAYERS = (
 
 
 @pytest.fixture(scope="module")
-def site():
+def default_site():
+    """The default book's site, built by `make book` (_build/html)."""
     if not (SITE / "index.html").is_file():
         pytest.skip("the book is not built (no _build/html/index.html): run `make book` first")
     return SITE
@@ -47,8 +48,8 @@ def _hrefs(page):
     return set(re.findall(r'\bhref="([^"]+)"', page.read_text(encoding="utf-8")))
 
 
-def test_reference_page_documents_the_flat_api(site):
-    page = site / "reference.html"
+def test_reference_page_documents_the_flat_api(default_site):
+    page = default_site / "reference.html"
     assert page.is_file(), "the site has no reference.html: is book/reference.md in _toc.yml?"
     anchors = _anchors(page)
     missing = [name for name in bva_lib.__all__ if f"bva_lib.{name}" not in anchors]
@@ -56,21 +57,21 @@ def test_reference_page_documents_the_flat_api(site):
     assert not missing, f"reference.html does not document {missing} (rebuild the book?)"
 
 
-def test_each_layer_and_module_has_its_page(site):
+def test_each_layer_and_module_has_its_page(default_site):
     for layer in LAYERS:
         package = importlib.import_module(f"bva_lib.{layer}")
         modules = pkgutil.iter_modules(package.__path__)
         names = [package.__name__] + [f"{package.__name__}.{m.name}" for m in modules]
         for name in names:
-            page = site / "_api" / f"{name}.html"
+            page = default_site / "_api" / f"{name}.html"
             assert page.is_file(), f"no page for {name} in the library reference"
             assert f"module-{name}" in _anchors(page), f"{page.name} does not document {name}"
-        pages = {href.split("#")[0] for href in _hrefs(site / "reference.html")}
+        pages = {href.split("#")[0] for href in _hrefs(default_site / "reference.html")}
         assert f"_api/{package.__name__}.html" in pages  # its table links the layer's page
 
 
-def test_intro_links_to_the_reference(site):
-    hrefs = _hrefs(site / "intro.html")
+def test_intro_links_to_the_reference(default_site):
+    hrefs = _hrefs(default_site / "intro.html")
     assert "reference.html" in hrefs, "the intro does not link to the library reference"
     for name in ("frequency_response", "tune"):
         assert f"reference.html#bva_lib.{name}" in hrefs, f"the intro does not link bva_lib.{name}"
