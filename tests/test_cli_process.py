@@ -29,14 +29,18 @@ def test_a_first_run_says_at_once_that_it_compiles_and_ctrl_c_ends_it(tmp_path):
     try:
         first = process.stderr.readline()
         spoke_after = time.monotonic() - started
+        compiled = sorted(path.name for path in (tmp_path / "numba").rglob("*.nbi"))
         process.send_signal(signal.SIGINT)
         out, rest = process.communicate(timeout=60)
     finally:
         process.kill()
-    assert "compiling" in first and "once" in first and "minute" in first
-    assert spoke_after < 10.0
-    assert process.returncode == 130 and out == ""
-    assert rest.strip().splitlines() == ["bva: error: interrupted"]
+    assert "compiling" in first and "once" in first and "minute" in first, (first, rest)
+    # at once: before the first kernel was compiled into the cache (a limit of a few
+    # seconds would measure the machine's load, with the books executing beside it)
+    assert not compiled, (first, spoke_after, compiled)
+    assert spoke_after < 60.0, (first, spoke_after)
+    assert process.returncode == 130 and out == "", (process.returncode, out, rest)
+    assert rest.strip().splitlines() == ["bva: error: interrupted"], rest
 
 
 @pytest.mark.slow
