@@ -9,10 +9,11 @@ and the tall tower with the ball radius a user first thinks of, at which chapter
 ball damped so much that the paper's first tuning step has no solution runs chapters 02 and 03
 only. The tower's complete site is built, and checked as a site, in ``test_params_build.py``.
 
-The chapters run in the background, two books at a time, while the paper's book is
-executed (``other_books``). The costliest searches (chapters 08, 09 and 11) are given
-smaller budgets there, through their own parameters (``other_books.LIGHTER``): the budget
-bounds their cost, and the words they print when a budget stops a search are checked too.
+The chapters run in the background on two processes, after the paper's book
+(``other_books``), while the library tests run. The costliest searches (chapters 07, 08, 09,
+11, 12 and 13) are given smaller budgets there, through their own parameters
+(``other_books.LIGHTER``): the budget bounds their cost, and the words they print when a
+budget stops a search are checked too.
 
 What the chapters print is then checked against computations written here: the linear
 AFC solved directly from the linearised equations, the fixed frequencies from their
