@@ -15,17 +15,11 @@ import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from conftest import load_script
+
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
+CHROMIUM_ARGS = load_script("build_pdf").CHROMIUM_ARGS
+"""The flags ``make pdf`` starts Chromium with (``scripts/build_pdf.py``): the same browser."""
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):

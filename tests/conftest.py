@@ -108,9 +108,10 @@ def pytest_configure(config):
     if _worker(config) is not None:
         other_books.open_run(config.workerinput["testrunuid"])
         return
-    if getattr(config.option, "testrunuid", None) is None and hasattr(config.option, "testrunuid"):
-        config.option.testrunuid = uuid.uuid4().hex
-    other_books.open_run(getattr(config.option, "testrunuid", None) or uuid.uuid4().hex)
+    run_id = getattr(config.option, "testrunuid", None) or uuid.uuid4().hex
+    if hasattr(config.option, "testrunuid"):  # xdist's option: its workers get this id
+        config.option.testrunuid = run_id
+    other_books.open_run(run_id)
 
 
 def _book_order(item):

@@ -216,17 +216,15 @@ def _tasks(paper, site, family):
     if paper:  # first: the tests of the paper's site can then run while the rest executes
         for notebook in build_book.source_notebooks():
             seconds = _seconds().get(notebook.stem, 0.0)
-            tasks.append(((0, -seconds), ("paper", notebook.stem), execute_chapter, (notebook,)))
+            arguments = _chapter_arguments("paper", notebook)
+            tasks.append(((0, -seconds), ("paper", notebook.stem), execute_chapter, arguments))
     if site:
         tasks.append(((1, 0), "site", build_site, ()))
     if family:
-        from bva_lib.design.structure import load_structure
-
         for name in FAMILY_SYSTEMS:
-            system, _ = load_structure(FAMILY / f"{name}.yaml")
             for notebook in family_chapters():
-                arguments = (notebook, system, LIGHTER.get(notebook.stem), f"{name}-")
                 seconds = _seconds().get(notebook.stem, 0.0)
+                arguments = _chapter_arguments(name, notebook)
                 tasks.append(((2, -seconds), (name, notebook.stem), execute_chapter, arguments))
     return sorted(tasks, key=lambda task: task[0])
 
@@ -287,20 +285,27 @@ def _task_result(key, function, *arguments):
     return published
 
 
+@functools.cache
 def _system(name):
+    """The system of the family's structure ``name`` (``examples/family/<name>.yaml``)."""
     from bva_lib.design.structure import load_structure
 
     return load_structure(FAMILY / f"{name}.yaml")[0]
+
+
+def _chapter_arguments(name, notebook):
+    """:func:`execute_chapter`'s arguments for ``notebook`` of the book ``name``: the
+    paper's as it is, a family structure's with its system and smaller budgets."""
+    if name == "paper":
+        return (notebook,)
+    return (notebook, _system(name), LIGHTER.get(notebook.stem), f"{name}-")
 
 
 def _chapters(name, notebooks):
     """``(executed, errors)`` of the book ``name``: paths and failure messages by stem."""
     executed, errors = {}, {}
     for notebook in notebooks:
-        if name == "paper":
-            arguments = (notebook,)
-        else:
-            arguments = (notebook, _system(name), LIGHTER.get(notebook.stem), f"{name}-")
+        arguments = _chapter_arguments(name, notebook)
         value, failure = _task_result((name, notebook.stem), execute_chapter, *arguments)
         path, error = value if failure is None else (None, failure)
         if error is None:
